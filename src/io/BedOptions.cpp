@@ -58,8 +58,8 @@ std::vector<Option> makeOptions()
         [](const Bed& b) { Value v; v.integer = b.population.totalCount; return v; },
         [](Bed& b, const Value& v) { b.population.totalCount = long(v.integer); }});
     o.push_back({"feed", "fill_height", ValueType::Number, "mm", Range::atLeast(0), {}, false,
-        "stop feeding when the top of the bed reaches this height above the base; 0 = off; "
-        "at most the container height",
+        "stop feeding when the bed surface (the median top of the landed pellets over the "
+        "cross-section) reaches this height above the base; 0 = off; at most the container height",
         [](const Bed& b) { Value v; v.number = b.population.fillHeight; return v; },
         [](Bed& b, const Value& v) { b.population.fillHeight = v.number; }});
 
@@ -104,6 +104,21 @@ std::vector<Option> makeOptions()
     o.push_back(numberField("packing", "torque_threshold", "", Range::atLeast(0),
         "cgp: no rotation in a turn when the net torque is below this fraction of (number of "
         "contacts x bounding radius in voxels); 0 = rotate on any torque", pk, &P::torqueThreshold));
+    o.push_back(numberField("packing", "tap_probability", "", Range::closed(0, 1),
+        "cgp: the chance per turn, when the gravity trial is blocked, that the pellet takes a "
+        "random-walk turn (as in walk mode) instead of the collision-guided one: a tap; "
+        "0 = without it", pk, &P::tapProbability));
+    o.push_back(numberField("packing", "slide_probability", "", Range::closed(0, 1),
+        "cgp: the chance per turn without a tap, when the gravity trial is blocked, of a slide "
+        "trial: up to slide_reach sideways unit steps in one random direction (of 8), each "
+        "followed by a gravity trial, kept when one succeeds (the pellet went down), else "
+        "undone; 0 = without it", pk, &P::slideProbability));
+    o.push_back(integerField("packing", "slide_reach", "voxels", Range::closed(1, INT_MAX_D),
+        "cgp: the most sideways steps of a slide trial (it finds slopes down to 1 in "
+        "slide_reach)", pk, &P::slideReach));
+    o.push_back(numberField("packing", "hop_drift", "", Range::closed(0, 1),
+        "cgp: the chance that a pellet which hopped (moved up) in a turn also takes one random "
+        "sideways step, kept when free; 0 = without it", pk, &P::hopDrift));
     o.push_back(numberField("packing", "walk_rotation_probability", "", Range::closed(0, 1),
         "walk mode: the chance per turn of a random rotation trial", pk,
         &P::walkRotationProbability));

@@ -76,6 +76,7 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     for (PelletStatus s : res.status) moving += (s == PelletStatus::Mobile || s == PelletStatus::Falling);
     j["pellets_moving"] = moving;
     j["bed_top_mm"] = res.bedTop;
+    if (res.fillLevel > 0) j["fill_level_mm"] = res.fillLevel;
     j["rotations_tried"] = res.rotationsTried;
     j["rotations_done"] = res.rotationsDone;
     j["commit_conflicts"] = res.commitConflicts;

@@ -3,6 +3,7 @@
 #include <vdbpack/packing/MotionModel.h>
 
 #include <cmath>
+#include <cstdlib>
 
 namespace vdbpack {
 
@@ -21,9 +22,41 @@ bool moveWithRebound(TurnContext& ctx, int axis, int sign)
     return ctx.tryMove(axis, sign);
 }
 
+/// The 8 sideways (horizontal) lattice directions.
+constexpr int SIDE_X[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int SIDE_Y[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+/// One slide trial in horizontal direction @a dir (0..7: the 8 neighbours in the xy plane):
+/// up to @a reach sideways steps, each followed by a gravity trial; a slope of 1 in n is
+/// found within n steps. @return true when a gravity trial succeeded (the pellet went down);
+/// otherwise every sideways step is undone (always possible: those poses were free).
+bool slide(TurnContext& ctx, uint32_t dir, int reach)
+{
+    const int d[2] = {SIDE_X[dir], SIDE_Y[dir]};
+    int done[2] = {0, 0};
+    for (int step = 0; step < reach; ++step) {
+        bool ok = true;
+        for (int axis = 0; axis < 2 && ok; ++axis) {
+            if (d[axis] == 0) continue;
+            ok = ctx.tryMove(axis, d[axis]);
+            if (ok) done[axis] += d[axis];
+        }
+        if (!ok) break;
+        if (ctx.tryMove(2, -1)) return true;
+    }
+    for (int axis = 1; axis >= 0; --axis)
+        for (int n = std::abs(done[axis]); n > 0; --n) ctx.tryMove(axis, done[axis] > 0 ? -1 : 1);
+    return false;
+}
+
 } // namespace
 
 void WalkModel::turn(TurnContext& ctx) const
+{
+    walkTurn(ctx);
+}
+
+void walkTurn(TurnContext& ctx)
 {
     // Pick one of the 26 lattice directions and split it into orthogonal unit moves.
     StepRandom& rng = ctx.random();
@@ -48,6 +81,18 @@ void CgpModel::turn(TurnContext& ctx) const
     contacts.clear();
     if (ctx.tryMove(2, -1, &contacts)) return;
 
+    StepRandom& rng = ctx.random();
+    // Taps and slides (our choices, docs/engine.md). The contact forces alone make a quench:
+    // a pellet stops in the first seat where they balance and a hop brings it straight
+    // back, so beds stay far too loose. A tap is a random-walk turn (the tapping of the
+    // experiments); a slide trial is gravity's sideways part, which the contact forces
+    // lack when they balance (a pellet balanced on a point, on a shallow slope).
+    if (rng.chance(ctx.params().tapProbability)) {
+        walkTurn(ctx);
+        return;
+    }
+    if (rng.chance(ctx.params().slideProbability) && slide(ctx, rng.below(8), ctx.params().slideReach)) return;
+
     // 2. Forces along contact-to-COM lines, torques from the contact-face normals.
     Vec3d force = Vec3d::Zero(), torque = Vec3d::Zero();
     for (const Contact& c : contacts) {
@@ -56,7 +101,6 @@ void CgpModel::turn(TurnContext& ctx) const
         torque += c.offset.cross(c.normal);
     }
 
-    StepRandom& rng = ctx.random();
     // 3. Rotation about the torque axis, random angle up to the cap, halved on failure.
     //    It is tried first, at the pose whose contacts made the torque: after an upward
     //    hop the pellet would turn freely in the air (our choice, docs/engine.md).
@@ -75,11 +119,21 @@ void CgpModel::turn(TurnContext& ctx) const
 
     // 4. Move probabilities: the net force divided by its largest component.
     const double largest = force.cwiseAbs().maxCoeff();
+    bool hopped = false;
     if (largest > 0) {
         for (int axis = 0; axis < 3; ++axis) {
             const double p = force[axis] / largest;
             const double u = rng.uniform(); // drawn for every axis: streams stay aligned
-            if (u < std::abs(p)) moveWithRebound(ctx, axis, p > 0 ? 1 : -1);
+            if (u < std::abs(p) && moveWithRebound(ctx, axis, p > 0 ? 1 : -1) && axis == 2 && p > 0) hopped = true;
+        }
+    }
+    // Hop drift (our choice): a pellet that hopped is off its seat for a moment; one random
+    // sideways step lets it come down elsewhere, as p_r's tapping should (without it p_r
+    // barely changes a cgp bed).
+    if (hopped && rng.chance(ctx.params().hopDrift)) {
+        const uint32_t dir = rng.below(8);
+        if (SIDE_X[dir] == 0 || ctx.tryMove(0, SIDE_X[dir])) {
+            if (SIDE_Y[dir] != 0) ctx.tryMove(1, SIDE_Y[dir]);
         }
     }
 }

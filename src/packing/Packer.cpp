@@ -29,6 +29,8 @@ namespace {
 constexpr uint32_t FEEDER_STREAM = 0;
 /// Entry positions tried per step for a pellet waiting to enter.
 constexpr int SPAWN_ATTEMPTS = 20;
+/// Steps between two checks of the fill level (feed.fill_height).
+constexpr int64_t FILL_CHECK_STEPS = 10;
 
 struct PelletState {
     int id = 0;
@@ -255,6 +257,7 @@ private:
     void commit(int64_t step);
     void settle();
     void feed(int64_t step);
+    double fillLevel() const;
     PackProgress progress(int64_t step) const;
     bool allSettled() const;
 
@@ -280,6 +283,7 @@ private:
     int64_t mPendingSince = 0;
     bool mFeedBlocked = false;
     double mBedTop = 0;
+    double mFillLevel = 0; ///< last fillLevel() (feed.fill_height runs)
     int32_t mSurfaceK = INT32_MIN; ///< highest voxel of a pellet that has touched something
     PackResult mResult;
 };
@@ -400,7 +404,8 @@ void Engine::settle()
 
 void Engine::feed(int64_t step)
 {
-    if (mFeeding && mBed.population.fillHeight > 0 && mBedTop >= mBed.population.fillHeight) {
+    if (mFeeding && mBed.population.fillHeight > 0 && step % FILL_CHECK_STEPS == 0 &&
+        (mFillLevel = fillLevel()) >= mBed.population.fillHeight) {
         mFeeding = false;
         mPending = false;
     }
@@ -442,6 +447,36 @@ void Engine::feed(int64_t step)
         return;
     }
     if (step - mPendingSince > mParams.feedBlockLimit) mFeedBlocked = true;
+}
+
+/// The bed surface for feed.fill_height: the median, over the free cross-section in cells
+/// of about d/4, of the top of the pellets that have landed (a cell no pellet covers counts
+/// at the base). One pellet standing on others does not stop the feed; the median is the
+/// level that half the cross-section has reached (docs/engine.md).
+double Engine::fillLevel() const
+{
+    const int32_t cell = std::max<int32_t>(1, int32_t(std::lround(0.25 * mD / mH)));
+    const int32_t nci = (mOcc.ni() + cell - 1) / cell, ncj = (mOcc.nj() + cell - 1) / cell;
+    std::vector<int32_t> top(size_t(nci) * size_t(ncj), -1);
+    for (const PelletState& st : mPellets) {
+        if (st.status == PelletStatus::Falling) continue;
+        st.solid.forEachRun([&](int32_t i, int32_t j, int32_t, int32_t z1) {
+            const size_t c = size_t((i + st.anchor.i - mOcc.i0()) / cell) * size_t(ncj) +
+                             size_t((j + st.anchor.j - mOcc.j0()) / cell);
+            top[c] = std::max(top[c], z1 + st.anchor.k);
+        });
+    }
+    const double zMid = 0.5 * mBed.population.fillHeight;
+    std::vector<int32_t> inside;
+    for (int32_t a = 0; a < nci; ++a)
+        for (int32_t b = 0; b < ncj; ++b) {
+            const double x = (mOcc.i0() + (a + 0.5) * cell) * mH, y = (mOcc.j0() + (b + 0.5) * cell) * mH;
+            if (mBed.container->isInterior(Vec3d(x, y, zMid))) inside.push_back(top[size_t(a) * size_t(ncj) + size_t(b)]);
+        }
+    if (inside.empty()) return 0;
+    auto mid = inside.begin() + std::ptrdiff_t(inside.size() / 2);
+    std::nth_element(inside.begin(), mid, inside.end());
+    return double(*mid + 1) * mH; // top face of the median cell's highest voxel
 }
 
 bool Engine::place(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk& at)
@@ -501,6 +536,7 @@ PackProgress Engine::progress(int64_t step) const
     }
     pr.bedTop = mBedTop;
     pr.fillHeight = mBed.population.fillHeight;
+    pr.fillLevel = mFillLevel;
     return pr;
 }
 
@@ -566,6 +602,7 @@ PackResult Engine::run()
     res.steps = step;
     res.stopped = stopped;
     res.bedTop = mBedTop;
+    if (mBed.population.fillHeight > 0) res.fillLevel = fillLevel();
     res.occupancyBytes = mOcc.memoryBytes();
     for (const PelletState& st : mPellets) {
         PelletRecord r;

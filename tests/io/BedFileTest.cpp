@@ -299,6 +299,10 @@ TEST_F(BedFileTest, DefaultsAreApplied)
     EXPECT_EQ(bed.packing.rotationCap, p.rotationCap);
     EXPECT_EQ(bed.packing.rotationRetries, p.rotationRetries);
     EXPECT_EQ(bed.packing.torqueThreshold, p.torqueThreshold);
+    EXPECT_EQ(bed.packing.tapProbability, p.tapProbability);
+    EXPECT_EQ(bed.packing.slideProbability, p.slideProbability);
+    EXPECT_EQ(bed.packing.slideReach, p.slideReach);
+    EXPECT_EQ(bed.packing.hopDrift, p.hopDrift);
     EXPECT_EQ(bed.packing.walkRotationProbability, p.walkRotationProbability);
     EXPECT_EQ(bed.packing.feedBlockLimit, p.feedBlockLimit);
     const AnalysisParams a;
@@ -922,7 +926,8 @@ TEST_F(BedFileTest, EffectiveParametersHaveEveryKey)
     EXPECT_EQ(j["analysis"]["height"], "auto");
     for (const char* key : {"mode", "rebound_probability", "feed_rate", "orifice_ratio", "drop_height", "seed",
                             "settle_steps", "settle_distance", "lock_depth", "max_steps",
-                            "rotation_cap", "rotation_retries", "torque_threshold", "walk_rotation_probability", "feed_block_limit"}) {
+                            "rotation_cap", "rotation_retries", "torque_threshold", "tap_probability", "slide_probability",
+                            "slide_reach", "hop_drift", "walk_rotation_probability", "feed_block_limit"}) {
         EXPECT_TRUE(j["packing"].contains(key)) << key;
     }
     for (const char* key : {"rings", "slice", "height", "end_exclusion"}) EXPECT_TRUE(j["analysis"].contains(key)) << key;

@@ -212,8 +212,11 @@ TEST(PackerTest, FillHeightStopsFeeding)
     bed.population.fillHeight = 12.0;
     const PackResult res = packBed(bed);
     EXPECT_EQ(res.stopped, "complete");
-    EXPECT_GE(res.bedTop, 12.0);
-    EXPECT_LT(res.bedTop, 12.0 + 3 * 4.0);
+    // The surface (median pellet top) reached the fill height, and feeding stopped within
+    // about a pellet of it; the highest resting centre lies above the surface's midplane.
+    EXPECT_GE(res.fillLevel, 12.0);
+    EXPECT_LT(res.fillLevel, 12.0 + 4.0);
+    EXPECT_GT(res.bedTop, 12.0 - 4.0);
     EXPECT_GT(res.fed, 5);
     expectValidBed(bed, res);
 }

@@ -47,6 +47,44 @@ private:
     double mSx, mSy, mH, mTan;
 };
 
+/// A square box with a flat floor at z = 0 and a round pillar of radius @a r and height
+/// @a hp standing on it, its axis through (cx, cy).
+class PillarBox final : public Container {
+public:
+    PillarBox(double side, double height, double r, double hp, double cx, double cy)
+        : mS(side), mH(height), mR(r), mHp(hp), mCx(cx), mCy(cy)
+    {
+    }
+    std::string kind() const override { return "pillar"; }
+    std::string describe() const override { return "test pillar box"; }
+    bool isObstacle(const Vec3d& p) const override
+    {
+        const double half = 0.5 * mS;
+        const bool inWallBox = std::abs(p.x()) <= half + 1 && std::abs(p.y()) <= half + 1 && p.z() >= -1;
+        if (!inWallBox || p.z() > mH) return false;
+        return !isInterior(p);
+    }
+    bool isInterior(const Vec3d& p) const override
+    {
+        const bool inPillar = std::hypot(p.x() - mCx, p.y() - mCy) <= mR && p.z() <= mHp;
+        return std::abs(p.x()) <= 0.5 * mS && std::abs(p.y()) <= 0.5 * mS && p.z() >= 0 && p.z() <= mH && !inPillar;
+    }
+    Bounds bounds() const override
+    {
+        Bounds b;
+        b.min = Vec3d(-0.5 * mS - 1, -0.5 * mS - 1, -1);
+        b.max = Vec3d(0.5 * mS + 1, 0.5 * mS + 1, mH);
+        return b;
+    }
+    double height() const override { return mH; }
+    double freeArea(double z) const override { return mS * mS - (z <= mHp ? M_PI * mR * mR : 0.0); }
+    double wettedPerimeter(double z) const override { return 4 * mS + (z <= mHp ? 2 * M_PI * mR : 0.0); }
+    double innerRadius() const override { return 0.5 * mS; }
+
+private:
+    double mS, mH, mR, mHp, mCx, mCy;
+};
+
 Bed singlePelletBed(ShapePtr shape, std::shared_ptr<const Container> container, double voxel)
 {
     Bed bed = smallBed(std::move(shape), 1, voxel, 20.0, 40.0, PackMode::Cgp);
@@ -117,4 +155,57 @@ TEST(CgpPhysicsTest, PelletDroppedIntoEmptyColumnEndsOnTheBase)
         EXPECT_LE(res.solids[0].kMin(), 1) << toString(mode);
         EXPECT_GE(res.solids[0].kMin(), 0) << toString(mode);
     }
+}
+
+namespace {
+
+/// A sphere balanced exactly on the top of a thin pillar (centres on the same voxel
+/// column, so the digitised contact is symmetric), packed with the given cgp choices.
+Vec3d sphereOnPillarEnd(double slide, double tap, double* startZ)
+{
+    const double d = 6.0, h = 0.3, hp = 6.0;
+    const double c = voxelCentre(0, h);
+    Bed bed = singlePelletBed(std::make_shared<Sphere>(d), std::make_shared<PillarBox>(24.0, 30.0, 1.0, hp, c, c), h);
+    bed.packing.reboundProbability = 0.0; // no hops: only the choices under test move it
+    bed.packing.slideProbability = slide;
+    bed.packing.tapProbability = tap;
+    bed.packing.settleSteps = 200;
+    StartPellet sp;
+    sp.pose.com = Vec3d(c, c, voxelCentre(int32_t(std::ceil((hp + 0.5 * d) / h)) + 1, h));
+    PackOptions opt;
+    opt.startPellets.push_back(sp);
+    const PackResult res = packBed(bed, opt);
+    EXPECT_EQ(res.stopped, "complete");
+    *startZ = sp.pose.com.z();
+    return res.pellets.at(0).pose.com;
+}
+
+} // namespace
+
+TEST(CgpPhysicsTest, BalancedSphereStaysWithoutSlideOrTap)
+{
+    // Every contact force points straight up: the spec's CGP has no sideways part to act on.
+    double z0 = 0;
+    const Vec3d end = sphereOnPillarEnd(0.0, 0.0, &z0);
+    const double c = voxelCentre(0, 0.3);
+    EXPECT_NEAR(end.x(), c, 1e-9);
+    EXPECT_NEAR(end.y(), c, 1e-9);
+    EXPECT_GT(end.z(), 6.0) << "the sphere left the pillar top";
+}
+
+TEST(CgpPhysicsTest, SlideTrialTakesABalancedSphereDown)
+{
+    // Gravity's sideways part, found by the slide trial: the sphere rolls off and lands on
+    // the floor (its centre one radius above z = 0, within two voxels).
+    double z0 = 0;
+    const Vec3d end = sphereOnPillarEnd(1.0, 0.0, &z0);
+    EXPECT_LT(end.z(), 3.0 + 2 * 0.3) << "still on the pillar (start z " << z0 << ")";
+    EXPECT_GT(std::hypot(end.x(), end.y()), 1.0 + 3.0 - 0.6) << "it must have left the pillar sideways";
+}
+
+TEST(CgpPhysicsTest, TapsTakeABalancedSphereDown)
+{
+    double z0 = 0;
+    const Vec3d end = sphereOnPillarEnd(0.0, 0.5, &z0);
+    EXPECT_LT(end.z(), 3.0 + 2 * 0.3) << "still on the pillar (start z " << z0 << ")";
 }

@@ -64,16 +64,18 @@ public:
         char eta[64] = "?";
         double done = 0;
         if (p.target > 0) done = double(p.locked + p.atRest) / double(p.target);
-        else if (p.fillHeight > 0) done = std::min(1.0, p.bedTop / p.fillHeight);
+        else if (p.fillHeight > 0) done = std::min(1.0, p.fillLevel / p.fillHeight);
         if (done > 0.02) std::snprintf(eta, sizeof eta, "%.0f s", elapsed * (1.0 - done) / done);
         char target[32];
         if (p.target > 0) std::snprintf(target, sizeof target, "%ld", p.target);
         else std::snprintf(target, sizeof target, "to %.1f mm", p.fillHeight);
-        char line[256];
+        char level[48] = "";
+        if (p.fillHeight > 0) std::snprintf(level, sizeof level, "  fill level %.1f mm", p.fillLevel);
+        char line[320];
         std::snprintf(line, sizeof line,
-                      "fed %ld/%s  at rest %ld  locked %ld  step %lld  %.0f steps/s  bed top %.1f mm  left ~%s",
+                      "fed %ld/%s  at rest %ld  locked %ld  step %lld  %.0f steps/s  bed top %.1f mm%s  left ~%s",
                       p.fed, target, p.atRest, p.locked, (long long)p.step, elapsed > 0 ? double(p.step) / elapsed : 0.0,
-                      p.bedTop, eta);
+                      p.bedTop, level, eta);
         if (mTty) std::fprintf(stderr, "\r\033[K%s", line);
         else std::fprintf(stderr, "%s\n", line);
         std::fflush(stderr);
@@ -136,7 +138,9 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     }
     if (o.analyze && !res.pellets.empty()) {
         // The same analysis as `vdbpack analyze`, with the bed file's [analysis] defaults.
-        const VoidageResult r = analyzeBed(outDir + "/bed.vdb", bed.analysis);
+        AnalyzeOptions ao;
+        ao.images = o.report; // --no-report: no report.html, so no pictures either
+        const VoidageResult r = analyzeBed(outDir + "/bed.vdb", bed.analysis, ao);
         WriteOptions w;
         w.commandLine = commandLine();
         w.report = o.report;

@@ -61,6 +61,11 @@ public:
 /// @return the model for @a mode
 std::unique_ptr<MotionModel> makeMotionModel(PackMode mode);
 
+/// One random-walk turn (spec 5.1): a random lattice direction split into unit moves, and
+/// with walk_rotation_probability a random rotation. The walk model is this; cgp uses it
+/// for its taps.
+void walkTurn(TurnContext& ctx);
+
 /// Original DigiPac random walk (spec 5.1).
 class WalkModel final : public MotionModel {
 public:

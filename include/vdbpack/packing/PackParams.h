@@ -20,13 +20,17 @@ struct PackParams {
     double orificeRatio = 1.0;          ///< fraction (0, 1] of the column diameter pellets enter over
     double dropHeight = 1.0;            ///< release gap above the bed top, in pellet diameters (largest d_pv), >= 0
     uint64_t seed = 1;                  ///< random seed
-    int settleSteps = 100;              ///< turns without sinking after which a pellet counts as at rest
+    int settleSteps = 500;              ///< turns without sinking after which a pellet counts as at rest
     double settleDistance = 1.5;        ///< voxels: a pellet sinking more than this restarts its settling window
-    double lockDepth = 2.0;             ///< pellet diameters (largest d_pv) below the bed top at which resting pellets lock
+    double lockDepth = 3.0;             ///< pellet diameters (largest d_pv) below the bed top at which resting pellets lock
     int64_t maxSteps = 200000;          ///< the run stops after this many steps
     double rotationCap = 2.0;           ///< voxels: largest distance any point may sweep in one rotation
     int rotationRetries = 3;            ///< blocked rotations are retried this often at half the angle
     double torqueThreshold = 0.1;       ///< cgp: no rotation when |torque| < this x contacts x bounding radius (voxels)
+    double tapProbability = 0.8;        ///< cgp: chance per blocked turn of a random-walk turn instead (a tap)
+    double slideProbability = 1.0;      ///< cgp: chance per blocked turn without a tap of a slide trial
+    int slideReach = 8;                 ///< cgp: most sideways steps of a slide trial, each followed by a gravity trial
+    double hopDrift = 1.0;              ///< cgp: chance of a random sideways step after a hop
     double walkRotationProbability = 0.5; ///< walk mode: chance per turn of a random rotation trial
     int64_t feedBlockLimit = 5000;      ///< steps a pellet may wait for a free entry position before the run stops
 };

@@ -30,6 +30,8 @@ struct PackProgress {
     long locked = 0;       ///< pellets locked into the static bed
     double bedTop = 0;     ///< height (mm) of the highest COM of a resting or locked pellet
     double fillHeight = 0; ///< target fill height (mm), 0 when feeding by count
+    double fillLevel = 0;  ///< bed surface (mm) that feeding compares with fillHeight: the median
+                           ///< top of the landed pellets over the cross-section (0 when not used)
 };
 
 /// Receives progress and may stop a run (the CLI turns SIGINT into interrupted()).
@@ -74,6 +76,7 @@ struct PackResult {
     std::string stopped;
     std::string message;               ///< a sentence for the user about how it ended
     double bedTop = 0;                 ///< mm, as in PackProgress
+    double fillLevel = 0;              ///< mm, as in PackProgress (0 when feeding by count)
     double wallSeconds = 0;
     size_t occupancyBytes = 0;         ///< memory of the occupancy bit grid
     int64_t turns = 0;                 ///< pellet turns played
