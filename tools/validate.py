@@ -1,0 +1,754 @@
+#!/usr/bin/env python3
+"""Validation run of vdbpack: pack the beds of Caulkin et al. (2009), write docs/validation.md.
+
+Usage:
+  tools/validate.py [--beds hc|shell|all|hc1,hc4,ca3] [--modes cgp,walk] [--replicates N]
+                    [--resolution MM] [--jobs J] [--work DIR] [--output FILE] [--reuse]
+                    [--vdbpack PATH] [--set SECTION.KEY=VALUE ...]
+                    [--resolution-study [--study-beds hc1,ca3] [--study-sizes 0.4,0.3,0.2]]
+
+Each run is `vdbpack pack BED -o WORK/<res>/<bed>/<mode>/seed-<S> --seed S --threads 1
+--mode M -q --no-report grid.voxel_size=<res> [adaptations] [--set values]`, seeds 1..N,
+J runs at a time. Exit codes 3 (feed blocked) and 4 (max steps) are kept and flagged in
+the report; any other failure stops the validation (exit 1).
+
+Coarse voxels: a voxel size above a bed's container wall or base thickness (0.6 mm) is
+refused by vdbpack, and the container cannot be overridden, so the run then uses a copy
+of the bed file (WORK/<res>/<bed>/bed.toml) with those thicknesses raised to one voxel
+(outside the packing space). When rings would be narrower than one voxel,
+analysis.rings=floor(R / voxel size) is passed. The report lists every adaptation.
+
+The report is regenerated from WORK/index.json, which lists the runs of each section:
+  - main: per bed the runs of the latest invocation that packed it. Beds packed by earlier
+    invocations are kept when those used the same --resolution and --set values, else
+    dropped from the report (the run folders stay).
+  - study: per bed the resolution-study runs, kept the same way (same --set values).
+--resolution-study alone runs the study only (the main sections stay as they were); with
+an explicit --beds it runs both. A run whose folder was later overwritten by a different
+command is left out of the report with a note. --reuse skips runs whose run.json and
+summary.json exist, whose run.json command_line is the same command and whose bed.toml
+is the same bed file (a rebuilt vdbpack is not detected).
+"""
+
+import argparse
+import csv
+import html
+import json
+import math
+import os
+import platform
+import shlex
+import statistics
+import subprocess
+import sys
+import threading
+import time
+import tomllib
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from datetime import datetime
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parent.parent
+HC_BEDS = ["hc1", "hc2", "hc3", "hc4", "hc5"]
+SHELL_BEDS = ["ca3", "ca4", "ta1", "ta2", "oa1", "oa2"]
+GROUPS = {"hc": HC_BEDS, "shell": SHELL_BEDS, "all": HC_BEDS + SHELL_BEDS}
+MODES = ["cgp", "walk"]
+COLOURS = {"cgp": "#1f77b4", "walk": "#d62728"}
+PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
+EXTREMUM_RISE = 0.02  # voidage change that confirms a first minimum or first peak
+
+
+class Failure(Exception):
+    """A pack that failed: the validation stops."""
+
+
+def die(message):
+    print(f"validate: error: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def write_atomic(path, text):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def csv_list(text, valid=None, what="value"):
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    for item in items:
+        if valid is not None and item not in valid:
+            die(f"unknown {what} {item!r}; valid: {', '.join(valid)}")
+    return items
+
+
+def parse_beds(text):
+    beds = []
+    for token in csv_list(text.lower()):
+        for bed in GROUPS.get(token, [token]):
+            if bed not in GROUPS["all"]:
+                die(f"unknown bed {token!r}; valid: hc, shell, all or a comma list of "
+                    + ", ".join(GROUPS["all"]))
+            if bed not in beds:
+                beds.append(bed)
+    return beds
+
+
+def parse_sizes(text):
+    try:
+        sizes = [float(s) for s in csv_list(text)]
+    except ValueError:
+        die(f"--study-sizes {text!r}: not a comma list of numbers")
+    if not sizes or min(sizes) <= 0:
+        die("--study-sizes: voxel sizes must be > 0")
+    return sizes
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter,
+                                epilog=__doc__.split("\n", 2)[2])
+    p.add_argument("--beds", help="hc, shell, all or a comma list (default hc)")
+    p.add_argument("--modes", default="cgp,walk", help="comma list of cgp, walk")
+    p.add_argument("--replicates", type=int, default=4, help="seeds 1..N (default 4)")
+    p.add_argument("--resolution", type=float, help="voxel size in mm (default: the bed file's)")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel packs")
+    p.add_argument("--work", default=str(REPO / "build" / "validation"), help="run folders")
+    p.add_argument("--output", default=str(REPO / "docs" / "validation.md"), help="report")
+    p.add_argument("--reuse", action="store_true", help="skip runs already done with the same command")
+    p.add_argument("--vdbpack", default=str(REPO / "build" / "bin" / "vdbpack"), help="the vdbpack binary")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="extra override passed to every pack (repeatable)")
+    p.add_argument("--resolution-study", action="store_true", help="run the resolution study")
+    p.add_argument("--study-beds", default="hc1,ca3", help="beds of the study (default hc1,ca3)")
+    p.add_argument("--study-sizes", default="0.4,0.3,0.2", help="voxel sizes of the study, mm")
+    args = p.parse_args()
+    if args.replicates < 1 or args.jobs < 1:
+        die("--replicates and --jobs must be >= 1")
+    if args.resolution is not None and args.resolution <= 0:
+        die("--resolution must be > 0")
+    for s in args.set:
+        if "=" not in s or "." not in s.split("=")[0]:
+            die(f"--set {s!r}: expected SECTION.KEY=VALUE")
+        if s.startswith("grid.voxel_size="):
+            die("--set grid.voxel_size: use --resolution (or --study-sizes)")
+    args.run_main = args.beds is not None or not args.resolution_study
+    args.beds = parse_beds(args.beds or "hc")
+    args.modes = csv_list(args.modes, MODES, "mode")
+    args.study_beds = parse_beds(args.study_beds)
+    args.study_sizes = parse_sizes(args.study_sizes)
+    return args
+
+
+# ---------------------------------------------------------------- planning and running
+
+def bed_file(bed):
+    path = REPO / "data" / "beds" / f"{bed}.toml"
+    if not path.is_file():
+        die(f"bed file {path} not found")
+    return path
+
+
+def prepare_bed(bed, h, work, user_sets):
+    """The bed file and extra overrides to pack `bed` at voxel size h, with notes."""
+    path = bed_file(bed)
+    text = path.read_text()
+    spec = tomllib.loads(text)
+    box = spec["container"]
+    extra, notes = [f"grid.voxel_size={h:g}"], []
+    thin = [k for k in ("wall_thickness", "base_thickness") if box.get(k, 0.6) < h]
+    if thin:
+        if "file" in box or any("file" in p for p in spec.get("pellets", [])):
+            die(f"{bed}: voxel size {h:g} mm exceeds the container's {thin[0]}, and a bed "
+                "with mesh files cannot be copied to thicken it")
+        lines, section, header = text.splitlines(), None, None
+        for i, line in enumerate(lines):
+            if line.strip().startswith("["):
+                section = line.split("#")[0].strip()
+                header = i if section == "[container]" else header
+            key = line.split("=")[0].strip()
+            if section == "[container]" and key in thin:
+                lines[i] = f"{key} = {h:g}  # validate.py: raised to one voxel"
+                thin.remove(key)
+        lines[header + 1:header + 1] = [f"{k} = {h:g}  # validate.py: one voxel" for k in thin]
+        path = work / f"{h:g}" / bed / "bed.toml"
+        write_atomic(path, "\n".join(lines) + "\n")
+        notes.append(f"container wall and base thickened to {h:g} mm in a copy of the bed file, "
+                     f"{path.relative_to(work)} (outside the packing space)")
+    rings = spec.get("analysis", {}).get("rings", 50)
+    if box.get("type") == "column" and not any(s.startswith("analysis.rings=") for s in user_sets):
+        radius = box["inner_diameter"] / 2
+        if radius / rings < h:
+            extra.append(f"analysis.rings={math.floor(radius / h + 1e-9)}")
+            notes.append(f"{extra[-1]} ({rings} rings would be narrower than a voxel)")
+    return path, extra, notes
+
+
+def plan_runs(beds, modes, sizes, args, work, adaptations):
+    """Run records for beds x modes x sizes (None: the bed file's size) x seeds."""
+    runs = []
+    for bed in beds:
+        for size in sizes:
+            h = size if size is not None else tomllib.loads(bed_file(bed).read_text())["grid"]["voxel_size"]
+            path, extra, notes = prepare_bed(bed, h, work, args.set)
+            text = path.read_text()
+            if notes:
+                adaptations[(bed, h)] = notes
+            for mode in modes:
+                for seed in range(1, args.replicates + 1):
+                    folder = f"{h:g}/{bed}/{mode}/seed-{seed}"
+                    cmd = [args.vdbpack, "pack", str(path), "-o", str(work / folder), "--seed",
+                           str(seed), "--threads", "1", "--mode", mode, "-q", "--no-report",
+                           *extra, *args.set]
+                    runs.append({"bed": bed, "mode": mode, "seed": seed, "res": h,
+                                 "dir": folder, "command": " ".join(cmd), "argv": cmd,
+                                 "bed_text": text})
+    return runs
+
+
+def is_current(run, work, bed_text=None):
+    """True when the run folder holds the results of this run's command (and bed file)."""
+    folder = work / run["dir"]
+    try:
+        done = json.loads((folder / "run.json").read_text())
+    except (OSError, ValueError):
+        return False
+    if not (folder / "summary.json").is_file() or done.get("command_line") != run["command"]:
+        return False
+    return bed_text is None or (folder / "bed.toml").read_text() == bed_text
+
+
+def execute(runs, work, args):
+    """Pack every run (reusing finished ones with --reuse); stop everything on a failure."""
+    todo = [r for r in runs if not (args.reuse and is_current(r, work, r["bed_text"]))]
+    for r in runs:
+        if r not in todo:
+            progress(r, work, "reused")
+    live, lock, failed = set(), threading.Lock(), threading.Event()
+
+    def pack(run):
+        with lock:  # no new pack once the validation is stopping
+            if failed.is_set():
+                return run
+            proc = subprocess.Popen(run["argv"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            live.add(proc)
+        _, err = proc.communicate()
+        with lock:
+            live.discard(proc)
+        if proc.returncode not in (0, 3, 4) and not failed.is_set():
+            tail = "\n".join(err.strip().splitlines()[-15:])
+            raise Failure(f"pack failed with exit code {proc.returncode}:\n  {run['command']}\n{tail}")
+        return run
+
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(pack, r) for r in todo]
+        try:
+            for future in as_completed(futures):
+                progress(future.result(), work, "")
+        except (Failure, KeyboardInterrupt) as e:
+            for f in futures:
+                f.cancel()
+            with lock:
+                failed.set()
+                for proc in live:
+                    proc.terminate()
+            die(e if isinstance(e, Failure) else "interrupted")
+    return len(todo), len(runs) - len(todo)
+
+
+def progress(run, work, how):
+    done = json.loads((work / run["dir"] / "run.json").read_text())
+    summary = json.loads((work / run["dir"] / "summary.json").read_text())
+    flag = "" if done["stopped"] == "complete" else f", stopped: {done['stopped']}"
+    print(f"{run['bed']} {run['mode']} seed {run['seed']} at {run['res']:g} mm: bulk "
+          f"{summary['bulk_voidage']:.4f}, wall {done['wall_seconds']:.1f} s{flag}"
+          + (f" ({how})" if how else ""), file=sys.stderr)
+
+
+# ---------------------------------------------------------------- results
+
+def load_section(section, work, key, excluded):
+    """{bed: {run[key]: [result, ...]}} for the runs of an index section that are still
+    current (key "mode" for the main sections, "res" for the study)."""
+    out = {}
+    for bed, entry in section.items():
+        for rec in entry["runs"]:
+            if not is_current(rec, work):
+                excluded.append(f"{bed.upper()} {rec['mode']} seed {rec['seed']} at {rec['res']:g} mm")
+                continue
+            folder = work / rec["dir"]
+            with open(folder / "radial.csv", newline="") as f:
+                radial = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+            result = {**rec, "radial": radial,
+                      "run": json.loads((folder / "run.json").read_text()),
+                      "summary": json.loads((folder / "summary.json").read_text())}
+            out.setdefault(bed, {}).setdefault(rec[key], []).append(result)
+    return out
+
+
+def mean_sd(values):
+    values = [v for v in values if v is not None]
+    if not values:
+        return None, None
+    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else None
+
+
+def mean_profile(results):
+    """Ring-by-ring mean and stdev across replicates: (x in d_pv, mean, stdev or None)."""
+    rings = len(results[0]["radial"])
+    if any(len(r["radial"]) != rings for r in results):
+        die("replicates with different ring counts cannot be averaged")
+    x = [row["wall_distance_dpv"] for row in results[0]["radial"]]
+    stats = [mean_sd([r["radial"][i]["voidage"] for r in results]) for i in range(rings)]
+    return x, [m for m, _ in stats], [s for _, s in stats]
+
+
+def first_extrema(y):
+    """Indexes of the first minimum and first peak (None when not found), see the report."""
+    lo = 0
+    for i in range(1, len(y)):
+        if y[i] < y[lo]:
+            lo = i
+        elif y[i] >= y[lo] + EXTREMUM_RISE:
+            break
+    else:
+        return None, None
+    hi = lo
+    for i in range(lo + 1, len(y)):
+        if y[i] > y[hi]:
+            hi = i
+        elif y[i] <= y[hi] - EXTREMUM_RISE:
+            break
+    return lo, hi
+
+
+# ---------------------------------------------------------------- plotting
+
+def nice_ticks(lo, hi, n=6):
+    raw = (hi - lo) / n
+    mag = 10 ** math.floor(math.log10(raw))
+    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw - 1e-12)
+    first = math.ceil(lo / step - 1e-9)
+    return [round(k * step, 10) for k in range(first, math.floor(hi / step + 1e-9) + 1)]
+
+
+def svg_plot(title, xlabel, ylabel, series, xlim, ylim, legend_top=True):
+    """A line/point plot. Each series: label, x, y, and optionally colour, dash, band
+    (lo, hi lists), err (list), marker (bool), labels (text per point). The legend is in
+    the top or bottom right corner."""
+    W, H, L, R, T, B = 640, 360, 62, 16, 34, 46
+    (x0, x1), (y0, y1) = xlim, ylim
+    sx = lambda x: L + (x - x0) / (x1 - x0) * (W - L - R)
+    sy = lambda y: H - B - (y - y0) / (y1 - y0) * (H - T - B)
+    pts = lambda xs, ys: " ".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(xs, ys))
+    o = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {W} {H}" width="{W}" height="{H}" '
+         'font-family="Helvetica, Arial, sans-serif" font-size="12">',
+         f'<rect width="{W}" height="{H}" fill="white"/>',
+         f'<clipPath id="area"><rect x="{L}" y="{T}" width="{W - L - R}" height="{H - T - B}"/></clipPath>',
+         f'<text x="{W / 2}" y="21" text-anchor="middle" font-size="15" font-weight="bold">{html.escape(title)}</text>']
+    for t in nice_ticks(x0, x1):
+        o.append(f'<line x1="{sx(t):.1f}" x2="{sx(t):.1f}" y1="{T}" y2="{H - B}" stroke="#e4e4e4"/>'
+                 f'<text x="{sx(t):.1f}" y="{H - B + 16}" text-anchor="middle">{t:g}</text>')
+    for t in nice_ticks(y0, y1):
+        o.append(f'<line x1="{L}" x2="{W - R}" y1="{sy(t):.1f}" y2="{sy(t):.1f}" stroke="#e4e4e4"/>'
+                 f'<text x="{L - 6}" y="{sy(t) + 4:.1f}" text-anchor="end">{t:g}</text>')
+    o.append(f'<rect x="{L}" y="{T}" width="{W - L - R}" height="{H - T - B}" fill="none" stroke="#333"/>')
+    o.append(f'<text x="{(L + W - R) / 2}" y="{H - 8}" text-anchor="middle">{html.escape(xlabel)}</text>')
+    o.append(f'<text transform="translate(16 {(T + H - B) / 2}) rotate(-90)" text-anchor="middle">'
+             f'{html.escape(ylabel)}</text>')
+    o.append('<g clip-path="url(#area)">')
+    for i, s in enumerate(series):
+        c = s.setdefault("colour", PALETTE[i % len(PALETTE)])
+        dash = ' stroke-dasharray="6 4"' if s.get("dash") else ""
+        if s.get("band"):
+            lo, hi = s["band"]
+            o.append(f'<polygon points="{pts(s["x"], hi)} {pts(s["x"][::-1], lo[::-1])}" '
+                     f'fill="{c}" fill-opacity="0.18" stroke="none"/>')
+        o.append(f'<polyline points="{pts(s["x"], s["y"])}" fill="none" stroke="{c}" stroke-width="2"{dash}/>')
+        for j, (a, b) in enumerate(zip(s["x"], s["y"])):
+            if s.get("err") and s["err"][j]:
+                e = s["err"][j]
+                o.append(f'<line x1="{sx(a):.1f}" x2="{sx(a):.1f}" y1="{sy(b - e):.1f}" '
+                         f'y2="{sy(b + e):.1f}" stroke="{c}" stroke-width="1.5"/>')
+            if s.get("marker"):
+                o.append(f'<circle cx="{sx(a):.1f}" cy="{sy(b):.1f}" r="3.5" fill="{c}"/>')
+            if s.get("labels"):
+                o.append(f'<text x="{sx(a) + 6:.1f}" y="{sy(b) - 6:.1f}" font-size="11" '
+                         f'fill="{c}">{html.escape(s["labels"][j])}</text>')
+    o.append("</g>")
+    named = [s for s in series if s.get("label")]
+    width = 46 + 7 * max((len(s["label"]) for s in named), default=0)
+    lx, ly = W - R - width - 8, T + 8 if legend_top else H - B - 16 - 18 * len(named)
+    o.append(f'<rect x="{lx}" y="{ly}" width="{width}" height="{18 * len(named) + 8}" '
+             'fill="white" fill-opacity="0.9" stroke="#999"/>')
+    for k, s in enumerate(named):
+        y = ly + 16 + 18 * k
+        dash = ' stroke-dasharray="6 4"' if s.get("dash") else ""
+        o.append(f'<line x1="{lx + 8}" x2="{lx + 30}" y1="{y - 4}" y2="{y - 4}" stroke="{s["colour"]}" '
+                 f'stroke-width="2"{dash}/><text x="{lx + 36}" y="{y}">{html.escape(s["label"])}</text>')
+    return "\n".join(o) + "\n</svg>\n"
+
+
+def radial_plot(bed, by_mode, xmax, measured):
+    """Mean radial profile of each mode up to xmax d_pv, with the measured bulk voidage
+    (None: none; the legend then goes to the bottom, clear of tube rings at 1.0)."""
+    series = []
+    for mode, results in by_mode.items():
+        x, m, s = mean_profile(results)
+        keep = [i for i, v in enumerate(x) if v <= xmax]
+        x, m = [x[i] for i in keep], [m[i] for i in keep]
+        band = None
+        if s[0] is not None:
+            band = ([m[k] - s[i] for k, i in enumerate(keep)], [m[k] + s[i] for k, i in enumerate(keep)])
+        series.append({"label": f"{mode} (mean of {len(results)})", "x": x, "y": m,
+                       "band": band, "colour": COLOURS[mode]})
+    if measured is not None:
+        series.append({"label": "measured bulk voidage", "x": [0, xmax], "y": [measured] * 2,
+                       "colour": "#444", "dash": True})
+    return svg_plot(f"{bed.upper()}: radial voidage", "distance from the column wall (d_pv)",
+                    "voidage (-)", series, (0, xmax), (0, 1), legend_top=measured is not None)
+
+
+def study_plot(study):
+    series = []
+    for bed, by_size in study.items():
+        sizes = sorted(by_size, reverse=True)
+        stats = [mean_sd([r["summary"]["bulk_voidage"] for r in by_size[h]]) for h in sizes]
+        walls = [statistics.median(r["run"]["wall_seconds"] for r in by_size[h]) for h in sizes]
+        series.append({"label": bed.upper(), "marker": True, "y": [m for m, _ in stats],
+                       "x": [by_size[h][0]["summary"]["geometry"]["dpv_mm"] / h for h in sizes],
+                       "err": [sd or 0 for _, sd in stats], "labels": [f"{w:.1f} s" for w in walls]})
+    lo = min(y - e for s in series for y, e in zip(s["y"], s["err"]))
+    hi = max(y + e for s in series for y, e in zip(s["y"], s["err"]))
+    pad = max(0.01, 0.15 * (hi - lo))
+    xmax = max(x for s in series for x in s["x"])
+    return svg_plot("Bulk voidage against resolution (labels: median wall time)", "voxels per d_pv",
+                    "bulk voidage (-)", series, (0, xmax * 1.15), (lo - pad, hi + pad))
+
+
+# ---------------------------------------------------------------- report
+
+def fmt(v, digits=3):
+    return "–" if v is None else f"{v:.{digits}f}"
+
+
+def pm(mean, sd, digits=3):
+    return fmt(mean, digits) + ("" if sd is None else f" ± {sd:.{digits}f}")
+
+
+def pct(ours, ref):
+    return None if ours is None else 100 * (ours - ref) / ref
+
+
+def fpct(p):
+    return "–" if p is None else f"{p:+.1f} %"
+
+
+def yn(b):
+    return "–" if b is None else ("yes" if b else "no")
+
+
+def table(headers, rows):
+    return (["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
+            + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows] + [""])
+
+
+def bulk(results):
+    return mean_sd([r["summary"]["bulk_voidage"] for r in results or []])
+
+
+def read_reference():
+    path = REPO / "data" / "reference" / "caulkin2009-table1.csv"
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    return {r["bed"].lower(): {k: float(v) if k.endswith(("voidage", "stdev")) else v
+                               for k, v in r.items()} for r in rows}
+
+
+def summary_section(main, ref):
+    beds = [b for b in HC_BEDS if b in main]
+    if not beds:
+        return []
+    errors = {name: {} for name in ("cgp", "walk", "DigiCGP (paper)", "DigiPac (paper)")}
+    rows = []
+    for bed in beds:
+        m = ref[bed]
+        measured = m["measured_bulk_voidage"]
+        row = [bed.upper(), pm(measured, m["measured_stdev"])]
+        for mode in MODES:
+            mean, sd = bulk(main[bed].get(mode))
+            errors[mode][bed] = pct(mean, measured)
+            row += [pm(mean, sd), fpct(errors[mode][bed])]
+        for name, col in (("DigiCGP (paper)", "digicgp"), ("DigiPac (paper)", "digipac")):
+            errors[name][bed] = pct(m[f"{col}_bulk_voidage"], measured)
+            row += [pm(m[f"{col}_bulk_voidage"], m[f"{col}_stdev"]), fpct(errors[name][bed])]
+        rows.append(row)
+    sizes = sorted({r["res"] for b in beds for rs in main[b].values() for r in rs})
+    out = ["## Bulk voidage of the conventional beds", "",
+           f"Ours at {', '.join(f'{h:g}' for h in sizes)} mm voxels: mean ± sample stdev over the "
+           "replicates (seeds); measured: mean ± stdev of the paper's five trials; paper "
+           "simulations at 0.2 mm; % error = (value - measured) / measured.", ""]
+    out += table(["bed", "measured", "ours cgp", "error", "ours walk", "error", "DigiCGP (paper)",
+                  "error", "DigiPac (paper)", "error"], rows)
+    mae = {}
+    for name, per_bed in errors.items():
+        known = [abs(p) for p in per_bed.values() if p is not None]
+        mae[name] = statistics.fmean(known) if known else None
+        if known:
+            out.append(f"- mean absolute error, {name}: {mae[name]:.1f} % over {len(known)} beds")
+    cgp = {b: p for b, p in errors["cgp"].items() if p is not None}
+    far = [b.upper() for b, p in cgp.items() if abs(p) > 5]
+    out.append("- target, every cgp bed within 5 % of the measured value: "
+               + ("–" if not cgp else "yes" if not far else "no (" + ", ".join(far) + ")"))
+    out.append("- target, cgp mean absolute error under 3 %: "
+               + yn(None if mae["cgp"] is None else mae["cgp"] < 3))
+    return out + [""]
+
+
+def replicate_table(by_mode):
+    rows, within = [], []
+    for mode, results in by_mode.items():
+        for r in sorted(results, key=lambda r: r["seed"]):
+            s, run = r["summary"], r["run"]
+            contacts = s.get("contacts") or {}
+            z = contacts.get("coordination_number_interior") if contacts.get("available") else None
+            rows.append([mode, r["seed"], fmt(s["bulk_voidage"], 4), fmt(s["bulk_voidage_stdev"], 4),
+                         s["bulk_slices"], fmt(s["packing_height_mm"], 1), run["pellets_fed"],
+                         run["steps"], run["stopped"], fmt(run["wall_seconds"], 1),
+                         fmt(run["cpu_seconds"], 1), fmt(run["peak_memory_mb"], 0), fmt(z, 2)])
+        mean = mean_sd([r["summary"]["bulk_voidage_stdev"] for r in results])[0]
+        within.append(f"{mode} {fmt(mean, 4)}")
+    out = table(["mode", "seed", "bulk", "within-bed stdev", "slices", "H mm", "fed", "steps",
+                 "stopped", "wall s", "cpu s", "peak MB", "Z interior"], rows)
+    return out + ["Mean within-bed stdev (slice to slice): " + ", ".join(within) + ".", ""]
+
+
+def extrema_table(by_mode, targets):
+    rows = []
+    for mode, results in by_mode.items():
+        x, y, _ = mean_profile(results)
+        lo, hi = first_extrema(y)
+        row = [mode, fmt(y[0]), "–" if lo is None else f"{x[lo]:.2f} d_pv, {y[lo]:.3f}",
+               "–" if hi is None else f"{x[hi]:.2f} d_pv, {y[hi]:.3f}"]
+        if targets:
+            row += [yn(y[0] > 0.9), yn(None if lo is None else 0.4 <= x[lo] <= 0.8),
+                    yn(None if hi is None else 0.8 <= x[hi] <= 1.3)]
+        rows.append(row)
+    head = ["mode", "wall ring", "first minimum", "first peak"]
+    if targets:
+        head += ["wall ring > 0.9", "minimum at 0.4-0.8 d_pv", "peak at 0.8-1.3 d_pv"]
+    return table(head, rows)
+
+
+def geometry_line(by_mode):
+    g = next(iter(by_mode.values()))[0]["summary"]["geometry"]
+    return (f"d_pv {g['dpv_mm']:.2f} mm, d_ps {g['dps_mm']:.2f} mm, voxel size "
+            f"{g['voxel_size_mm']:g} mm ({g['dpv_mm'] / g['voxel_size_mm']:.1f} voxels per d_pv).")
+
+
+def bed_sections(main, ref, svg_dir, svgs):
+    if not any(b in main for b in HC_BEDS):
+        return []
+    out = ["## The conventional beds one by one", "",
+           f"Radial profiles: the replicates' `radial.csv` averaged ring by ring, the band is ± one "
+           f"stdev across replicates. First minimum (of the mean profile): the lowest ring reached "
+           f"from the wall before the profile rises by {EXTREMUM_RISE} or more; first peak: the "
+           f"highest ring after it before the profile falls by {EXTREMUM_RISE} or more (vdbpack's "
+           f"own figures in summary.json use another rule, docs/analysis.md). The targets take "
+           f"d_p as d_pv.", ""]
+    for bed in (b for b in HC_BEDS if b in main):
+        by_mode = main[bed]
+        name = f"{bed}-radial.svg"
+        x = mean_profile(next(iter(by_mode.values())))[0]
+        svgs[name] = radial_plot(bed, by_mode, min(3.5, x[-1]), ref[bed]["measured_bulk_voidage"])
+        out += [f"### {bed.upper()} ({ref[bed]['shape']})", "", geometry_line(by_mode), ""]
+        out += replicate_table(by_mode)
+        out += [f"![{bed.upper()} radial voidage]({svg_dir}/{name})", ""]
+        out += extrema_table(by_mode, targets=True)
+    return out
+
+
+def trend_section(main, ref):
+    pairs = [("hc1", "<", "hc2"), ("hc2", "<", "hc3"), ("hc3", "<", "hc4"), ("hc5", ">", "hc3")]
+    if not any(b in main for b in HC_BEDS):
+        return []
+    values = {"measured": {b: ref[b]["measured_bulk_voidage"] for b in HC_BEDS}}
+    for mode in MODES:
+        values[f"ours {mode}"] = {b: bulk(main[b].get(mode))[0] for b in HC_BEDS if b in main}
+    rows = []
+    for a, op, b in pairs:
+        cells = []
+        for v in values.values():
+            if v.get(a) is None or v.get(b) is None:
+                cells.append("–")
+            else:
+                holds = v[a] < v[b] if op == "<" else v[a] > v[b]
+                cells.append(f"{yn(holds)} ({v[a]:.3f}, {v[b]:.3f})")
+        rows.append([f"{a.upper()} {op} {b.upper()}"] + cells)
+    return (["## Hole-size trend", "",
+             "Bulk voidage should rise with the hole size; the values in brackets are the two "
+             "beds' bulk voidages (left bed first).", ""]
+            + table(["inequality"] + list(values), rows))
+
+
+def shell_section(main, svg_dir, svgs):
+    beds = [b for b in SHELL_BEDS if b in main]
+    if not beds:
+        return []
+    rows, plots = [], []
+    for bed in beds:
+        by_mode = main[bed]
+        s = next(iter(by_mode.values()))[0]["summary"]
+        dte, dps = s["dte_mm"], s["geometry"]["dps_mm"]
+        for mode, results in by_mode.items():
+            rows.append([bed.upper(), mode, pm(*bulk(results)), len(results), fmt(dte, 1),
+                         fmt(s["dte_over_dpv"], 2), fmt(None if dte is None else dte / dps, 2)])
+        name = f"{bed}-radial.svg"
+        svgs[name] = radial_plot(bed, by_mode, mean_profile(next(iter(by_mode.values())))[0][-1], None)
+        plots += [f"### {bed.upper()}", "", geometry_line(by_mode), ""]
+        plots += replicate_table(by_mode)
+        plots += [f"![{bed.upper()} radial voidage]({svg_dir}/{name})", ""]
+        plots += extrema_table(by_mode, targets=False)
+    return (["## Shell-side beds", "",
+             "No measured values are held for these beds (the paper describes their profiles "
+             "only, data/reference/beds.md). Radial plots: distance from the outer wall over the "
+             "whole radius; rings crossing a tube read high (tube voxels are never solid).", ""]
+            + table(["bed", "mode", "bulk voidage", "runs", "d_te mm", "d_te/d_pv", "d_te/d_ps"], rows)
+            + plots)
+
+
+def study_section(study, svg_dir, svgs):
+    if not study:
+        return []
+    rows, advice, needed = [], [], []
+    for bed, by_size in study.items():
+        sizes = sorted(by_size)
+        means = {h: bulk(by_size[h]) for h in sizes}
+        finest = means[sizes[0]][0]
+        good = None
+        for k, h in enumerate(sizes):
+            if all(abs(means[t][0] - finest) <= 0.01 for t in sizes[:k + 1]):
+                good = h
+        dpv = by_size[sizes[0]][0]["summary"]["geometry"]["dpv_mm"]
+        for h in reversed(sizes):
+            results = by_size[h]
+            rows.append([bed.upper(), f"{h:g}", f"{dpv / h:.1f}", pm(*means[h]), len(results),
+                         f"{means[h][0] - finest:+.3f}",
+                         fmt(statistics.median(r["run"]["wall_seconds"] for r in results), 1),
+                         fmt(statistics.median(r["run"]["peak_memory_mb"] for r in results), 0)])
+        advice.append(f"- {bed.upper()}: {good:g} mm ({dpv / good:.1f} voxels per d_pv) is the "
+                      f"coarsest size whose mean bulk voidage, and that of every finer size, is "
+                      f"within 0.01 of the finest size's ({sizes[0]:g} mm)")
+        needed.append(dpv / good)
+    svgs["resolution.svg"] = study_plot(study)
+    out = ["## Resolution study", "",
+           "cgp mode; bulk voidage mean ± stdev over the replicates; wall time and peak memory are "
+           "medians per run (one thread).", ""]
+    out += table(["bed", "voxel mm", "voxels per d_pv", "bulk voidage", "runs", "vs finest",
+                  "wall s", "peak MB"], rows)
+    out += [f"![bulk voidage against resolution]({svg_dir}/resolution.svg)", ""] + advice
+    if len(needed) > 1:
+        out.append(f"- advice: use at least {max(needed):.1f} voxels per d_pv (the most any study "
+                   f"bed needed)")
+    return out + [""]
+
+
+def git_commit():
+    def git(*a):
+        return subprocess.run(["git", "-C", str(REPO), *a], capture_output=True, text=True, check=True).stdout
+    try:
+        dirty = git("status", "--porcelain", "--untracked-files=no").strip()
+        return git("rev-parse", "--short", "HEAD").strip() + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def write_report(index, work, output, invocation, packed, started):
+    excluded, svgs = [], {}
+    main = load_section(index["main"], work, "mode", excluded)
+    study = load_section(index["study"], work, "res", excluded)
+    svg_dir = output.stem
+    body = (summary_section(main, REFERENCE) + bed_sections(main, REFERENCE, svg_dir, svgs)
+            + trend_section(main, REFERENCE) + shell_section(main, svg_dir, svgs)
+            + study_section(study, svg_dir, svgs))
+    results = list({r["dir"]: r for sec in (main, study) for d in sec.values()
+                    for rs in d.values() for r in rs}.values())
+    versions = sorted({f"vdbpack {r['run']['vdbpack_version']} (OpenVDB {r['run']['openvdb_version']})"
+                       for r in results})
+    sources, notes = {}, []
+    for name, section in (("main", index["main"]), ("study", index["study"])):
+        for bed, entry in section.items():
+            inv = entry["invocation"]
+            key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']})"
+            sources.setdefault(key, []).append(f"{bed.upper()} {name}")
+            notes += [f"- {bed.upper()} {name}, {n}" for n in entry["adaptations"]]
+            if entry["config"]["sets"]:
+                notes.append(f"- {bed.upper()} {name}: extra overrides " + " ".join(entry["config"]["sets"]))
+    notes += [f"- {r['bed'].upper()} {r['mode']} seed {r['seed']} at {r['res']:g} mm stopped "
+              f"{r['run']['stopped']} (analysed as it stands)"
+              for r in results if r["run"]["stopped"] != "complete"]
+    notes += [f"- left out, its folder now holds another command's run: {e}" for e in excluded]
+    head = ["# Validation against Caulkin et al. (2009)", "",
+            "Generated by `tools/validate.py`: do not edit, rerun the command to regenerate.", "",
+            f"- command: `{invocation['command']}`",
+            f"- commit {git_commit()}; {', '.join(versions) or 'no results'}",
+            f"- date {invocation['date']}; wall time of the invocation "
+            f"{time.monotonic() - started:.0f} s (packs run {packed[0]}, reused {packed[1]})",
+            f"- machine: {platform.machine()}, nproc {os.cpu_count()}; one thread per pack",
+            f"- results: {work}/index.json; this report shows the runs of:"]
+    head += [f"  - {k}: {', '.join(v)}" for k, v in sources.items()]
+    if notes:
+        body += ["## Notes", ""] + notes + [""]
+    for name, text in svgs.items():
+        write_atomic(output.parent / svg_dir / name, text)
+    write_atomic(output, "\n".join(head + [""] + body))
+
+
+def update_index(index, name, runs, config, invocation, adaptations):
+    section = index[name]
+    new = [b for b in GROUPS["all"] if any(r["bed"] == b for r in runs)]
+    for bed in [b for b in section if b not in new and section[b]["config"] != config]:
+        print(f"validate: {bed} dropped from the {name} part of the report (other options)", file=sys.stderr)
+        del section[bed]
+    for bed in new:
+        section[bed] = {
+            "config": config, "invocation": invocation,
+            "runs": [{k: r[k] for k in ("bed", "mode", "seed", "res", "dir", "command")}
+                     for r in runs if r["bed"] == bed],
+            "adaptations": [f"{h:g} mm: {n}" for (b, h), ns in adaptations.items() if b == bed
+                            for n in ns]}
+    index[name] = {b: section[b] for b in GROUPS["all"] if b in section}
+
+
+REFERENCE = read_reference()
+
+
+def main():
+    started = time.monotonic()
+    args = parse_args()
+    args.vdbpack = os.path.abspath(args.vdbpack)
+    if not (os.path.isfile(args.vdbpack) and os.access(args.vdbpack, os.X_OK)):
+        die(f"no vdbpack binary at {args.vdbpack}: build it with tools/setup.sh, or pass --vdbpack PATH")
+    work, output = Path(args.work).absolute(), Path(args.output).absolute()
+    index_path = work / "index.json"
+    index = json.loads(index_path.read_text()) if index_path.is_file() else {"main": {}, "study": {}}
+    invocation = {"command": shlex.join(sys.argv), "commit": git_commit(),
+                  "date": datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")}
+    main_runs, study_runs, main_notes, study_notes = [], [], {}, {}
+    if args.run_main:
+        main_runs = plan_runs(args.beds, args.modes, [args.resolution], args, work, main_notes)
+    if args.resolution_study:
+        study_runs = plan_runs(args.study_beds, ["cgp"], args.study_sizes, args, work, study_notes)
+    packed = execute(list({r["dir"]: r for r in main_runs + study_runs}.values()), work, args)
+    if main_runs:
+        update_index(index, "main", main_runs, {"resolution": args.resolution, "sets": args.set},
+                     invocation, main_notes)
+    if study_runs:
+        update_index(index, "study", study_runs, {"sets": args.set}, invocation, study_notes)
+    write_atomic(index_path, json.dumps(index, indent=1) + "\n")
+    write_report(index, work, output, invocation, packed, started)
+    print(f"validate: wrote {output}", file=sys.stderr)
+
+
+if __name__ == "__main__":
+    main()
