@@ -20,8 +20,8 @@ analysis.rings=floor(R / voxel size) is passed. The report lists every adaptatio
 
 The report is regenerated from WORK/index.json, which lists the runs of each section:
   - main: per bed the runs of the latest invocation that packed it. Beds packed by earlier
-    invocations are kept when those used the same --resolution and --set values, else
-    dropped from the report (the run folders stay).
+    invocations are kept when those used the same --set values, else dropped from the
+    report (the run folders stay); each table says which voxel size its runs used.
   - study: per bed the resolution-study runs, kept the same way (same --set values).
 --resolution-study alone runs the study only (the main sections stay as they were); with
 an explicit --beds it runs both. A run whose folder was later overwritten by a different
@@ -601,7 +601,7 @@ def shell_section(main, svg_dir, svgs):
         s = next(iter(by_mode.values()))[0]["summary"]
         dte, dps = s["dte_mm"], s["geometry"]["dps_mm"]
         for mode, results in by_mode.items():
-            rows.append([bed.upper(), mode, pm(*bulk(results)), len(results), fmt(dte, 1),
+            rows.append([bed.upper(), mode, f"{results[0]['res']:g}", pm(*bulk(results)), len(results), fmt(dte, 1),
                          fmt(s["dte_over_dpv"], 2), fmt(None if dte is None else dte / dps, 2)])
         name = f"{bed}-radial.svg"
         svgs[name] = radial_plot(bed, by_mode, mean_profile(next(iter(by_mode.values())))[0][-1], None)
@@ -613,7 +613,7 @@ def shell_section(main, svg_dir, svgs):
              "No measured values are held for these beds (the paper describes their profiles "
              "only, data/reference/beds.md). Radial plots: distance from the outer wall over the "
              "whole radius; rings crossing a tube read high (tube voxels are never solid).", ""]
-            + table(["bed", "mode", "bulk voidage", "runs", "d_te mm", "d_te/d_pv", "d_te/d_ps"], rows)
+            + table(["bed", "mode", "voxel mm", "bulk voidage", "runs", "d_te mm", "d_te/d_pv", "d_te/d_ps"], rows)
             + plots)
 
 
@@ -707,7 +707,7 @@ def write_report(index, work, output, invocation, packed, started):
 def update_index(index, name, runs, config, invocation, adaptations):
     section = index[name]
     new = [b for b in GROUPS["all"] if any(r["bed"] == b for r in runs)]
-    for bed in [b for b in section if b not in new and section[b]["config"] != config]:
+    for bed in [b for b in section if b not in new and section[b]["config"].get("sets") != config["sets"]]:
         print(f"validate: {bed} dropped from the {name} part of the report (other options)", file=sys.stderr)
         del section[bed]
     for bed in new:
@@ -741,7 +741,7 @@ def main():
         study_runs = plan_runs(args.study_beds, ["cgp"], args.study_sizes, args, work, study_notes)
     packed = execute(list({r["dir"]: r for r in main_runs + study_runs}.values()), work, args)
     if main_runs:
-        update_index(index, "main", main_runs, {"resolution": args.resolution, "sets": args.set},
+        update_index(index, "main", main_runs, {"sets": args.set},
                      invocation, main_notes)
     if study_runs:
         update_index(index, "study", study_runs, {"sets": args.set}, invocation, study_notes)

@@ -209,3 +209,36 @@ TEST(CgpPhysicsTest, TapsTakeABalancedSphereDown)
     const Vec3d end = sphereOnPillarEnd(0.0, 0.5, &z0);
     EXPECT_LT(end.z(), 3.0 + 2 * 0.3) << "still on the pillar (start z " << z0 << ")";
 }
+
+namespace {
+
+/// Horizontal distance a sphere resting on a flat floor travels while it hops (p_r 0.5),
+/// with taps off, with or without hop drift.
+double hoppingSphereTravel(double hopDrift)
+{
+    const double d = 6.0, h = 0.3;
+    const double c = voxelCentre(0, h);
+    Bed bed = singlePelletBed(std::make_shared<Sphere>(d), std::make_shared<Column>(30.0, 30.0, 0.6, 0.6), h);
+    bed.packing.reboundProbability = 0.5;
+    bed.packing.tapProbability = 0.0;
+    bed.packing.hopDrift = hopDrift;
+    bed.packing.settleSteps = 300;
+    StartPellet sp;
+    sp.pose.com = Vec3d(c, c, voxelCentre(int32_t(std::ceil(0.5 * d / h)) + 1, h));
+    PackOptions opt;
+    opt.startPellets.push_back(sp);
+    const PackResult res = packBed(bed, opt);
+    EXPECT_EQ(res.stopped, "complete");
+    const Vec3d end = res.pellets.at(0).pose.com;
+    return std::hypot(end.x() - c, end.y() - c);
+}
+
+} // namespace
+
+TEST(CgpPhysicsTest, HopDriftLetsAHoppingPelletComeDownElsewhere)
+{
+    // On a flat floor every contact force points straight up: hops alone go up and back
+    // into the same seat; with hop drift the sphere wanders (300 turns of p_r 0.5 hops).
+    EXPECT_EQ(hoppingSphereTravel(0.0), 0.0);
+    EXPECT_GT(hoppingSphereTravel(1.0), 5 * 0.3);
+}
