@@ -14,7 +14,7 @@ add_executable(vdbpack_tests
   packing/PhysicsTest.cpp
   packing/OccupancyTest.cpp
   analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalyzeBedTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp
-  cli/CliTest.cpp
+  cli/CliTest.cpp cli/ValidationSmokeTest.cpp
 )
 target_include_directories(vdbpack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(vdbpack_tests PRIVATE
