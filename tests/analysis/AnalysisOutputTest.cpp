@@ -21,16 +21,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-AnalysisParams params(int rings, int slice, double height, double endExclusion)
-{
-    AnalysisParams p;
-    p.rings = rings;
-    p.sliceVoxels = slice;
-    p.height = height;
-    p.endExclusion = endExclusion;
-    return p;
-}
-
 /// A shell bed a <= r < b in a 10 mm column, layers [0, layers).
 VoidageResult shellBed(double a, double b, int layers, double H)
 {

@@ -36,6 +36,18 @@ private:
     std::filesystem::path mPath;
 };
 
+/// Analysis parameters: @a rings rings, slices of @a slice voxels, packing height
+/// @a height (mm, <= 0 automatic), end exclusion in d_pv.
+inline AnalysisParams params(int rings, int slice, double height, double endExclusion = 0)
+{
+    AnalysisParams p;
+    p.rings = rings;
+    p.sliceVoxels = slice;
+    p.height = height;
+    p.endExclusion = endExclusion;
+    return p;
+}
+
 /// A column of radius @a R (mm) on a lattice of edge @a h (mm), vdbpack convention.
 inline BedGeometry column(double R, double h, double height = 0, double dpv = 0)
 {

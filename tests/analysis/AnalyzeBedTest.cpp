@@ -21,16 +21,6 @@ using namespace vdbpack::test;
 
 namespace {
 
-AnalysisParams params(int rings, int slice, double height, double endExclusion = 0)
-{
-    AnalysisParams p;
-    p.rings = rings;
-    p.sliceVoxels = slice;
-    p.height = height;
-    p.endExclusion = endExclusion;
-    return p;
-}
-
 AnalyzeOptions noImages()
 {
     AnalyzeOptions o;

@@ -19,16 +19,6 @@ namespace {
 
 constexpr double PI = 3.14159265358979323846;
 
-AnalysisParams params(int rings, int slice, double height, double endExclusion = 0)
-{
-    AnalysisParams p;
-    p.rings = rings;
-    p.sliceVoxels = slice;
-    p.height = height;
-    p.endExclusion = endExclusion;
-    return p;
-}
-
 /// Voidage tolerance for a digital circle of radius r (mm) bounding a solid in a region of
 /// area A (mm^2): the circle is reproduced within a quarter of a voxel h of radius.
 double circleTolerance(double r, double h, double area) { return 2 * PI * r * 0.25 * h / area; }
