@@ -45,15 +45,8 @@ Table readTable(const std::string& path)
     const std::string text = readFile(path);
     Table t;
     std::vector<std::string> names;
-    size_t pos = 0, lineNo = 0;
-    while (pos < text.size()) {
-        size_t end = text.find('\n', pos);
-        if (end == std::string::npos) end = text.size();
-        std::string line = text.substr(pos, end - pos);
-        pos = end + 1;
-        ++lineNo;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (line.empty()) continue;
+    forEachLine(text, [&](const std::string& line, size_t lineNo) {
+        if (line.empty()) return;
         std::vector<std::string> fields;
         size_t a = 0;
         while (true) {
@@ -65,7 +58,7 @@ Table readTable(const std::string& path)
         if (names.empty()) {
             names = fields;
             for (const std::string& n : names) t.columns[n];
-            continue;
+            return;
         }
         if (fields.size() != names.size())
             throw IoError(path + ":" + std::to_string(lineNo) + ": expected " + std::to_string(names.size()) +
@@ -82,7 +75,7 @@ Table readTable(const std::string& path)
             t.columns[names[n]].push_back(v);
         }
         ++t.rows;
-    }
+    });
     if (names.empty()) throw IoError(path + ": empty file");
     return t;
 }

@@ -99,4 +99,17 @@ std::string readFile(const std::string& path)
     return text;
 }
 
+void forEachLine(const std::string& text, const std::function<void(std::string& line, size_t lineNo)>& fn)
+{
+    size_t pos = 0, lineNo = 0;
+    while (pos < text.size()) {
+        size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        std::string line = text.substr(pos, end - pos);
+        pos = end + 1;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        fn(line, ++lineNo);
+    }
+}
+
 } // namespace vdbpack

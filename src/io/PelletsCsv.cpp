@@ -125,15 +125,8 @@ std::vector<PelletRecord> readPelletsCsv(const std::string& path)
     static const char* const NAMES[FIELD_COUNT] = {"id", "kind", "shape", "x_mm", "y_mm",
                                                    "z_mm", "qw", "qx", "qy", "qz"};
 
-    size_t lineNo = 0, pos = 0;
     bool sawHeader = false;
-    while (pos < text.size()) {
-        size_t end = text.find('\n', pos);
-        if (end == std::string::npos) end = text.size();
-        std::string line = text.substr(pos, end - pos);
-        pos = end + 1;
-        ++lineNo;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+    forEachLine(text, [&](std::string& line, size_t lineNo) {
         const std::string where = path + ":" + std::to_string(lineNo) + ": ";
 
         if (!sawHeader) {
@@ -141,9 +134,9 @@ std::vector<PelletRecord> readPelletsCsv(const std::string& path)
             if (line != HEADER)
                 throw IoError(where + "expected the header line \"" + HEADER + "\", found \"" + line + "\"");
             sawHeader = true;
-            continue;
+            return;
         }
-        if (line.empty()) continue; // blank lines (e.g. at the end) carry no row
+        if (line.empty()) return; // blank lines (e.g. at the end) carry no row
 
         if (!splitFields(line, fields))
             throw IoError(where + "malformed quoted field in \"" + line + "\"");
@@ -166,7 +159,7 @@ std::vector<PelletRecord> readPelletsCsv(const std::string& path)
         rec.pose.com = Vec3d(v[0], v[1], v[2]);
         rec.pose.rotation = Quatd(v[3], v[4], v[5], v[6]); // as stored: no renormalisation
         pellets.push_back(std::move(rec));
-    }
+    });
     if (!sawHeader) throw IoError(path + ": empty file, expected the header line \"" + std::string(HEADER) + "\"");
     return pellets;
 }

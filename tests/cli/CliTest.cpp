@@ -286,6 +286,24 @@ TEST_F(CliTest, VoxelizeHc4PrintsFiguresAndWritesAVdbThatInfoReads)
     EXPECT_EQ(numberAfter(info.out, "pellet_id  int32  active voxels "), voxels) << vox << info;
 }
 
+TEST_F(CliTest, VoxelizeCreatesTheFolderOfItsOutput)
+{
+    const fs::path vdb = mDir / "new" / "folder" / "pellet.vdb";
+    const Exit e = run({"voxelize", bedPath("demo.toml"), "--pellet-only", "-o", vdb.string()});
+    ASSERT_EQ(e.code, 0) << e;
+    EXPECT_TRUE(fs::is_regular_file(vdb)) << e;
+}
+
+TEST_F(CliTest, VoxelizeRejectsAnOutputUnderAFileBeforeAnyWork)
+{
+    const fs::path file = mDir / "plain.txt";
+    std::ofstream(file) << "not a folder\n";
+    const Exit e = run({"voxelize", bedPath("demo.toml"), "-o", (file / "pellet.vdb").string()});
+    EXPECT_EQ(e.code, 1) << e;
+    EXPECT_NE(e.err.find("plain.txt"), std::string::npos) << e;
+    EXPECT_EQ(e.out.find("voxels"), std::string::npos) << e; // failed before voxelising
+}
+
 TEST_F(CliTest, InfoRejectsAFileThatIsNotAVdb)
 {
     const Exit e = run({"info", bedPath("demo.toml")});

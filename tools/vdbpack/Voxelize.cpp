@@ -5,11 +5,13 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/io/BedFile.h>
+#include <vdbpack/io/PackOutput.h>
 #include <vdbpack/io/VdbFile.h>
 #include <vdbpack/shape/MeshShape.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 
 namespace vdbpack::cli {
@@ -65,6 +67,11 @@ void printContainer(const Container& c, const openvdb::BoolGrid& grid, double h)
 
 int run(const VoxelizeOptions& o)
 {
+    // The folder of -o is created like pack's output folder, and checked before any work.
+    if (!o.output.empty()) {
+        const std::filesystem::path parent = std::filesystem::path(o.output).parent_path();
+        if (!parent.empty()) checkOutputDirectory(parent.string());
+    }
     std::unique_ptr<Bed> bed;
     ShapePtr shape;
     std::string name;
@@ -126,7 +133,7 @@ Runner addVoxelizeCommand(CLI::App& app)
     bed->excludes(mesh);
     sub->add_option("--scale", o->meshScale, "unit scale of --mesh: file units times scale = mm")->needs(mesh);
     sub->add_option("--voxel-size", o->voxelSize, "voxel edge in mm (default: the bed's grid.voxel_size)");
-    sub->add_option("-o,--output", o->output, "write the voxelised bodies to this .vdb");
+    sub->add_option("-o,--output", o->output, "write the voxelised bodies to this .vdb (its folder is created if needed)");
     sub->add_option("--pellet", o->pellet, "name of the pellet kind to voxelise (default: the first)")->needs(bed);
     auto po = sub->add_flag("--pellet-only", o->pelletOnly, "skip the container");
     auto co = sub->add_flag("--container-only", o->containerOnly, "skip the pellet")->needs(bed);

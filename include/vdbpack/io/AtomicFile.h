@@ -19,4 +19,8 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
 /// Read a whole file. @throws IoError naming the file and the reason
 std::string readFile(const std::string& path);
 
+/// Call @a fn(line, lineNo) for each line of @a text (numbered from 1), with a trailing
+/// '\r' removed, so that files written on Windows read the same.
+void forEachLine(const std::string& text, const std::function<void(std::string& line, size_t lineNo)>& fn);
+
 } // namespace vdbpack
