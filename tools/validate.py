@@ -679,7 +679,9 @@ def write_report(index, work, output, invocation, packed, started):
     for name, section in (("main", index["main"]), ("study", index["study"])):
         for bed, entry in section.items():
             inv = entry["invocation"]
-            key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']})"
+            took = (f", {inv['wall_seconds']} s wall, {inv['packs_run']} packs run"
+                    if "wall_seconds" in inv else "")
+            key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']}{took})"
             sources.setdefault(key, []).append(f"{bed.upper()} {name}")
             notes += [f"- {bed.upper()} {name}, {n}" for n in entry["adaptations"]]
             if entry["config"]["sets"]:
@@ -695,6 +697,8 @@ def write_report(index, work, output, invocation, packed, started):
             f"- date {invocation['date']}; wall time of the invocation "
             f"{time.monotonic() - started:.0f} s (packs run {packed[0]}, reused {packed[1]})",
             f"- machine: {platform.machine()}, nproc {os.cpu_count()}; one thread per pack",
+            f"- the {len(results)} runs shown took {sum(r['run']['wall_seconds'] for r in results):.0f} s wall "
+            f"and {sum(r['run']['cpu_seconds'] for r in results):.0f} s CPU in all (one after another)",
             f"- results: {work}/index.json; this report shows the runs of:"]
     head += [f"  - {k}: {', '.join(v)}" for k, v in sources.items()]
     if notes:
@@ -740,6 +744,8 @@ def main():
     if args.resolution_study:
         study_runs = plan_runs(args.study_beds, ["cgp"], args.study_sizes, args, work, study_notes)
     packed = execute(list({r["dir"]: r for r in main_runs + study_runs}.values()), work, args)
+    invocation.update(wall_seconds=round(time.monotonic() - started), packs_run=packed[0],
+                      packs_reused=packed[1])
     if main_runs:
         update_index(index, "main", main_runs, {"sets": args.set},
                      invocation, main_notes)

@@ -1,0 +1,138 @@
+#!/usr/bin/python3
+"""How much can rings nest into each other's holes? Two checks behind docs/engine.md
+("Where the beds still miss"). Needs numpy: run it with Debian's /usr/bin/python3.
+
+  tools/ring-nesting.py seat HOLE_MM [--diameter D] [--height H]
+      Ring B, tilted, comes down on ring A lying flat. How much lower can B's centre of
+      mass get when A's top face has its hole than when the face is closed? Searched over
+      B's tilt (5-85 degrees) and its offset along the tilt direction, on a point sample of
+      B's solid. Also prints how much of B's volume is inside A's hole at that seat.
+
+  tools/ring-nesting.py bed RUN_DIR [RUN_DIR ...]
+      For a packed bed of rings (a `vdbpack pack` output folder): the mean fraction of each
+      ring's hole volume that other pellets' solid fills, over the rings whose centre lies
+      in the bulk zone of summary.json. Analytic inside tests on the poses of pellets.csv,
+      so voxels play no part. Ring beds only (one central hole, one pellet kind).
+"""
+
+import argparse
+import csv
+import json
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+
+def die(message):
+    print(f"ring-nesting: {message}", file=sys.stderr)
+    sys.exit(1)
+
+
+def ring_points(radius, hole, height, n, rng):
+    """n points uniform in a ring's solid, body frame (axis z, centre at the origin)."""
+    a = rng.uniform(0, 2 * np.pi, n)
+    r = np.sqrt(rng.uniform(hole * hole, radius * radius, n))
+    return np.stack([r * np.cos(a), r * np.sin(a), rng.uniform(-height / 2, height / 2, n)], 1)
+
+
+def seat(args):
+    R, r, H = args.diameter / 2, args.hole / 2, args.height / 2
+    if not 0 < r < R:
+        die(f"hole diameter {args.hole} mm must lie between 0 and the diameter {args.diameter} mm")
+    pts = ring_points(R, r, 2 * H, 200000, np.random.default_rng(0))
+
+    def floor(x, y, open_hole):
+        """Lowest height a point above (x, y) may have: A's top face, or its hole's bottom."""
+        rho = np.hypot(x, y)
+        lim = np.full_like(x, -np.inf)  # beside A: nothing below within reach
+        lim[rho <= R] = H
+        if open_hole:
+            lim[rho < r] = -H
+        return lim
+
+    best = (0.0, 0.0, 0.0, 0.0)
+    for tilt in np.radians(np.arange(5, 90, 5)):
+        c, s = np.cos(tilt), np.sin(tilt)
+        w = pts @ np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]]).T
+        for dx in np.arange(-2 * R, 2 * R + 1e-9, 0.25):
+            x, y = w[:, 0] + dx, w[:, 1]
+            z_open = np.max(floor(x, y, True) - w[:, 2])
+            z_closed = np.max(floor(x, y, False) - w[:, 2])
+            if np.isfinite(z_closed) and z_closed - z_open > best[0]:
+                inside = (np.hypot(x, y) < r) & (w[:, 2] + z_open < H)
+                best = (z_closed - z_open, np.degrees(tilt), dx, inside.mean())
+    depth, tilt, dx, frac = best
+    volume = np.pi * (R * R - r * r) * 2 * H
+    print(f"ring {args.diameter:g} x {args.height:g} mm, hole {args.hole:g} mm: a tilted ring's centre "
+          f"sinks at most {depth:.2f} mm ({100 * depth / (2 * H):.1f} % of the height) deeper than on "
+          f"a closed face (tilt {tilt:.0f} deg, offset {dx:.2f} mm); then {100 * frac:.2f} % of its "
+          f"volume ({frac * volume:.1f} mm^3) is inside the hole")
+
+
+def rotation(q):
+    w, x, y, z = q / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
+def bed(args):
+    for folder in map(Path, args.run_dirs):
+        try:
+            spec = tomllib.loads((folder / "bed.toml").read_text())
+            summary = json.loads((folder / "summary.json").read_text())
+            rows = list(csv.DictReader((folder / "pellets.csv").open()))
+        except (OSError, ValueError) as e:
+            die(f"{folder}: {e} (expected a vdbpack pack output folder with bed.toml, summary.json, pellets.csv)")
+        kinds = spec.get("pellets", [])
+        if len(kinds) != 1 or kinds[0].get("shape") != "ring":
+            die(f"{folder / 'bed.toml'}: needs exactly one [[pellets]] kind of shape \"ring\"")
+        k = kinds[0]
+        R, r, H = k["diameter"] / 2, k["hole_diameter"] / 2, k["height"] / 2
+        pos = np.array([[float(t[c]) for c in ("x_mm", "y_mm", "z_mm")] for t in rows])
+        rot = [rotation(np.array([float(t[c]) for c in ("qw", "qx", "qy", "qz")])) for t in rows]
+        rng = np.random.default_rng(1)
+        n = 4000  # points uniform in the hole, body frame
+        a, rr = rng.uniform(0, 2 * np.pi, n), r * np.sqrt(rng.uniform(0, 1, n))
+        hole_pts = np.stack([rr * np.cos(a), rr * np.sin(a), rng.uniform(-H, H, n)], 1)
+        reach = 2 * np.hypot(R, H)
+        z0, z1 = summary["bulk_z0_mm"], summary["bulk_z1_mm"]
+        filled = []
+        for i in np.flatnonzero((pos[:, 2] >= z0) & (pos[:, 2] <= z1)):
+            world = hole_pts @ rot[i].T + pos[i]
+            inside = np.zeros(n, bool)
+            for j in np.flatnonzero(np.linalg.norm(pos - pos[i], axis=1) < reach):
+                if j == i:
+                    continue
+                body = (world - pos[j]) @ rot[j]
+                rho = np.hypot(body[:, 0], body[:, 1])
+                inside |= (np.abs(body[:, 2]) <= H) & (rho <= R) & (rho >= r)
+            filled.append(inside.mean())
+        if not filled:
+            die(f"{folder}: no ring has its centre in the bulk zone {z0:.1f}-{z1:.1f} mm")
+        filled = np.array(filled)
+        hole = np.pi * r * r * 2 * H
+        print(f"{folder}: {len(filled)} rings in the bulk zone; other pellets fill {100 * filled.mean():.2f} % "
+              f"of a hole on average ({filled.mean() * hole:.1f} of {hole:.0f} mm^3); "
+              f"{100 * (filled > 0.01).mean():.0f} % of the rings have more than 1 % of their hole filled")
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("seat", help="deepest seat of a tilted ring in a flat ring's hole")
+    s.add_argument("hole", type=float, help="hole diameter in mm")
+    s.add_argument("--diameter", type=float, default=12.7, help="ring diameter in mm (default 12.7)")
+    s.add_argument("--height", type=float, default=12.7, help="ring height in mm (default 12.7)")
+    s.set_defaults(run=seat)
+    b = sub.add_parser("bed", help="hole filling in packed ring beds")
+    b.add_argument("run_dirs", nargs="+", help="vdbpack pack output folders")
+    b.set_defaults(run=bed)
+    args = p.parse_args()
+    args.run(args)
+
+
+if __name__ == "__main__":
+    main()
