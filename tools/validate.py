@@ -483,9 +483,14 @@ def summary_section(main, ref):
             errors[name][bed] = pct(m[f"{col}_bulk_voidage"], measured)
             row += [pm(m[f"{col}_bulk_voidage"], m[f"{col}_stdev"]), fpct(errors[name][bed])]
         rows.append(row)
-    sizes = sorted({r["res"] for b in beds for rs in main[b].values() for r in rs})
+    sizes = {mode: sorted({r["res"] for b in beds for r in main[b].get(mode, [])}) for mode in MODES}
+    sizes = {mode: hs for mode, hs in sizes.items() if hs}
+    if len({tuple(hs) for hs in sizes.values()}) <= 1:
+        at = f"at {', '.join(f'{h:g}' for h in next(iter(sizes.values()), []))} mm voxels"
+    else:
+        at = "(" + "; ".join(f"{mode} at {', '.join(f'{h:g}' for h in hs)} mm voxels" for mode, hs in sizes.items()) + ")"
     out = ["## Bulk voidage of the conventional beds", "",
-           f"Ours at {', '.join(f'{h:g}' for h in sizes)} mm voxels: mean ± sample stdev over the "
+           f"Ours {at}: mean ± sample stdev over the "
            "replicates (seeds); measured: mean ± stdev of the paper's five trials; paper "
            "simulations at 0.2 mm; % error = (value - measured) / measured.", ""]
     out += table(["bed", "measured", "ours cgp", "error", "ours walk", "error", "DigiCGP (paper)",
@@ -542,8 +547,15 @@ def extrema_table(by_mode, targets):
 
 def geometry_line(by_mode):
     g = next(iter(by_mode.values()))[0]["summary"]["geometry"]
-    return (f"d_pv {g['dpv_mm']:.2f} mm, d_ps {g['dps_mm']:.2f} mm, voxel size "
-            f"{g['voxel_size_mm']:g} mm ({g['dpv_mm'] / g['voxel_size_mm']:.1f} voxels per d_pv).")
+    sizes = {mode: sorted({r["summary"]["geometry"]["voxel_size_mm"] for r in rs}) for mode, rs in by_mode.items()}
+    if len({tuple(v) for v in sizes.values()}) == 1:
+        voxels = (f"voxel size {g['voxel_size_mm']:g} mm "
+                  f"({g['dpv_mm'] / g['voxel_size_mm']:.1f} voxels per d_pv)")
+    else:
+        voxels = "voxel size " + ", ".join(
+            f"{'/'.join(f'{h:g}' for h in hs)} mm in {mode} ({g['dpv_mm'] / hs[0]:.1f} voxels per d_pv)"
+            for mode, hs in sizes.items())
+    return f"d_pv {g['dpv_mm']:.2f} mm, d_ps {g['dps_mm']:.2f} mm, {voxels}."
 
 
 def bed_sections(main, ref, svg_dir, svgs):
@@ -678,11 +690,13 @@ def write_report(index, work, output, invocation, packed, started):
     sources, notes = {}, []
     for name, section in (("main", index["main"]), ("study", index["study"])):
         for bed, entry in section.items():
-            inv = entry["invocation"]
-            took = (f", {inv['wall_seconds']} s wall, {inv['packs_run']} packs run"
-                    if "wall_seconds" in inv else "")
-            key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']}{took})"
-            sources.setdefault(key, []).append(f"{bed.upper()} {name}")
+            per = entry.get("invocations") or {"": entry["invocation"]}
+            for part, inv in per.items():
+                took = (f", {inv['wall_seconds']} s wall, {inv['packs_run']} packs run"
+                        if "wall_seconds" in inv else "")
+                key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']}{took})"
+                what = f"{float(part):g} mm" if part and name == "study" else part
+                sources.setdefault(key, []).append(f"{bed.upper()} {name}" + (f" {what}" if what else ""))
             notes += [f"- {bed.upper()} {name}, {n}" for n in entry["adaptations"]]
             if entry["config"]["sets"]:
                 notes.append(f"- {bed.upper()} {name}: extra overrides " + " ".join(entry["config"]["sets"]))
@@ -709,18 +723,33 @@ def write_report(index, work, output, invocation, packed, started):
 
 
 def update_index(index, name, runs, config, invocation, adaptations):
+    """Replace, per bed and mode (per bed and voxel size in the study), the runs of the
+    section by this invocation's. The other modes' runs of a bed stay when they were made
+    with the same --set values, so `--modes cgp` does not drop the walk runs."""
     section = index[name]
+    key = "mode" if name == "main" else "res"
     new = [b for b in GROUPS["all"] if any(r["bed"] == b for r in runs)]
     for bed in [b for b in section if b not in new and section[b]["config"].get("sets") != config["sets"]]:
         print(f"validate: {bed} dropped from the {name} part of the report (other options)", file=sys.stderr)
         del section[bed]
     for bed in new:
+        mine = [{k: r[k] for k in ("bed", "mode", "seed", "res", "dir", "command")} for r in runs if r["bed"] == bed]
+        old = section.get(bed)
+        kept, kept_inv, kept_notes = [], {}, []
+        if old and old["config"].get("sets") == config["sets"]:
+            done = {r[key] for r in mine}
+            kept = [r for r in old["runs"] if r[key] not in done]
+            inv = old.get("invocations") or {str(r[key]): old["invocation"] for r in old["runs"]}
+            kept_inv = {k: v for k, v in inv.items() if k in {str(r[key]) for r in kept}}
+            sizes = {f"{r['res']:g} mm: " for r in kept}
+            kept_notes = [n for n in old.get("adaptations", []) if any(n.startswith(z) for z in sizes)]
+        elif old:
+            print(f"validate: {bed}: earlier {name} runs dropped (other options)", file=sys.stderr)
+        notes = [f"{h:g} mm: {n}" for (b, h), ns in adaptations.items() if b == bed for n in ns]
         section[bed] = {
-            "config": config, "invocation": invocation,
-            "runs": [{k: r[k] for k in ("bed", "mode", "seed", "res", "dir", "command")}
-                     for r in runs if r["bed"] == bed],
-            "adaptations": [f"{h:g} mm: {n}" for (b, h), ns in adaptations.items() if b == bed
-                            for n in ns]}
+            "config": config, "invocation": invocation, "runs": kept + mine,
+            "invocations": {**kept_inv, **{str(r[key]): invocation for r in mine}},
+            "adaptations": list(dict.fromkeys(kept_notes + notes))}
     index[name] = {b: section[b] for b in GROUPS["all"] if b in section}
 
 

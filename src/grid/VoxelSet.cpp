@@ -142,42 +142,62 @@ void voxelizeInto(VoxelSet& set, const Shape& shape, const Pose& pose, double h)
     voxelizeInto(set, shape, pose, h, ColumnCheck());
 }
 
-bool voxelizeInto(VoxelSet& set, const Shape& shape, const Pose& pose, double h, const ColumnCheck& check)
+PosedColumns::PosedColumns(const Shape& shape, const Pose& pose, double h) : mShape(shape), mH(h)
 {
     const double r = shape.boundingRadius();
     // Work relative to the voxel that holds the COM, so that the result is exactly
     // invariant under whole-voxel translations (the engine relies on it): a COM on a
     // voxel centre gives frac == 0 and offsets (i - ci) h computed identically anywhere.
-    const int32_t ci = int32_t(std::floor(pose.com.x() / h));
-    const int32_t cj = int32_t(std::floor(pose.com.y() / h));
-    const int32_t ck = int32_t(std::floor(pose.com.z() / h));
-    const Vec3d frac = pose.com - Vec3d(voxelCentre(ci, h), voxelCentre(cj, h), voxelCentre(ck, h));
+    mCi = int32_t(std::floor(pose.com.x() / h));
+    mCj = int32_t(std::floor(pose.com.y() / h));
+    mCk = int32_t(std::floor(pose.com.z() / h));
+    mFrac = pose.com - Vec3d(voxelCentre(mCi, h), voxelCentre(mCj, h), voxelCentre(mCk, h));
     // Index range of voxel centres that can lie inside the bounding sphere.
-    const int32_t i0 = ci + int32_t(std::floor((frac.x() - r) / h)), i1 = ci + int32_t(std::ceil((frac.x() + r) / h));
-    const int32_t j0 = cj + int32_t(std::floor((frac.y() - r) / h)), j1 = cj + int32_t(std::ceil((frac.y() + r) / h));
-    const int32_t k0 = ck + int32_t(std::floor((frac.z() - r) / h)), k1 = ck + int32_t(std::ceil((frac.z() + r) / h));
+    mI0 = mCi + int32_t(std::floor((mFrac.x() - r) / h));
+    mI1 = mCi + int32_t(std::ceil((mFrac.x() + r) / h));
+    mJ0 = mCj + int32_t(std::floor((mFrac.y() - r) / h));
+    mJ1 = mCj + int32_t(std::ceil((mFrac.y() + r) / h));
+    mK0 = mCk + int32_t(std::floor((mFrac.z() - r) / h));
+    mK1 = mCk + int32_t(std::ceil((mFrac.z() + r) / h));
+    mBodyFromWorld = pose.rotation.conjugate().toRotationMatrix();
+    mDirBody = mBodyFromWorld.col(2);
+    mR2 = (r + h) * (r + h);
+    mZRel0 = double(mK0 - mCk) * h - mFrac.z();
+}
 
-    const Eigen::Matrix3d bodyFromWorld = pose.rotation.conjugate().toRotationMatrix();
-    const Vec3d dirBody = bodyFromWorld.col(2);
-    const double r2 = (r + h) * (r + h);
-    const double zRel0 = double(k0 - ck) * h - frac.z();
+void PosedColumns::column(int32_t i, int32_t j, std::vector<Span>& runs) const
+{
+    runs.clear();
+    const double x = double(i - mCi) * mH - mFrac.x();
+    const double y = double(j - mCj) * mH - mFrac.y();
+    if (x * x + y * y > mR2) return;
+    // Line through the voxel centres of column (i, j), from k0 upwards.
+    const Vec3d originBody = mBodyFromWorld * Vec3d(x, y, mZRel0);
+    mShape.insideRuns(originBody, mDirBody, 0.0, mH, mK1 - mK0 + 1, runs);
+    for (Span& s : runs) {
+        s.z0 += mK0;
+        s.z1 += mK0;
+    }
+}
 
-    set.reset(i0, j0, i1 - i0 + 1, j1 - j0 + 1);
+bool PosedColumns::contains(int32_t i, int32_t j, int32_t k) const
+{
+    if (i < mI0 || i > mI1 || j < mJ0 || j > mJ1 || k < mK0 || k > mK1) return false;
     thread_local std::vector<Span> runs;
-    for (int32_t i = i0; i <= i1; ++i) {
-        const double x = double(i - ci) * h - frac.x();
-        for (int32_t j = j0; j <= j1; ++j) {
-            const double y = double(j - cj) * h - frac.y();
-            runs.clear();
-            if (x * x + y * y <= r2) {
-                // Line through the voxel centres of column (i, j), from k0 upwards.
-                const Vec3d originBody = bodyFromWorld * Vec3d(x, y, zRel0);
-                shape.insideRuns(originBody, dirBody, 0.0, h, k1 - k0 + 1, runs);
-                for (Span& s : runs) {
-                    s.z0 += k0;
-                    s.z1 += k0;
-                }
-            }
+    column(i, j, runs);
+    for (const Span& s : runs)
+        if (k >= s.z0 && k <= s.z1) return true;
+    return false;
+}
+
+bool voxelizeInto(VoxelSet& set, const Shape& shape, const Pose& pose, double h, const ColumnCheck& check)
+{
+    const PosedColumns cols(shape, pose, h);
+    set.reset(cols.i0(), cols.j0(), cols.i1() - cols.i0() + 1, cols.j1() - cols.j0() + 1);
+    thread_local std::vector<Span> runs;
+    for (int32_t i = cols.i0(); i <= cols.i1(); ++i) {
+        for (int32_t j = cols.j0(); j <= cols.j1(); ++j) {
+            cols.column(i, j, runs);
             if (check && !runs.empty() && !check(i, j, runs.data(), runs.data() + runs.size())) return false;
             set.addColumn(runs.data(), runs.data() + runs.size());
         }

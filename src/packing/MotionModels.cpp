@@ -29,7 +29,11 @@ constexpr int SIDE_Y[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 /// One slide trial in horizontal direction @a dir (0..7: the 8 neighbours in the xy plane):
 /// up to @a reach sideways steps, each followed by a gravity trial; a slope of 1 in n is
 /// found within n steps. @return true when a gravity trial succeeded (the pellet went down);
-/// otherwise every sideways step is undone (always possible: those poses were free).
+/// otherwise the sideways steps are undone, all y steps and then all x steps. For a
+/// diagonal direction that is not the way the pellet came, so an undo step can be blocked
+/// and leave the pellet short of its start (at a free pose, reached by unit moves). Undoing
+/// along the path taken would always succeed; it changes the beds, so it waits for the next
+/// validation run (docs/engine.md).
 bool slide(TurnContext& ctx, uint32_t dir, int reach)
 {
     const int d[2] = {SIDE_X[dir], SIDE_Y[dir]};
@@ -76,10 +80,9 @@ void walkTurn(TurnContext& ctx)
 
 void CgpModel::turn(TurnContext& ctx) const
 {
-    // 1. Gravity trial; success is the whole translation of the turn (free fall).
-    thread_local std::vector<Contact> contacts;
-    contacts.clear();
-    if (ctx.tryMove(2, -1, &contacts)) return;
+    // 1. Gravity trial; success is the whole translation of the turn (free fall). Its
+    //    contacts are gathered only when the guided move below needs them.
+    if (ctx.tryMove(2, -1)) return;
 
     StepRandom& rng = ctx.random();
     // Taps and slides (our choices, docs/engine.md). The contact forces alone make a quench:
@@ -93,7 +96,10 @@ void CgpModel::turn(TurnContext& ctx) const
     }
     if (rng.chance(ctx.params().slideProbability) && slide(ctx, rng.below(8), ctx.params().slideReach)) return;
 
-    // 2. Forces along contact-to-COM lines, torques from the contact-face normals.
+    // 2. Forces along contact-to-COM lines from the contacts of the gravity trial, torques
+    //    from the contact-face normals.
+    thread_local std::vector<Contact> contacts;
+    ctx.startContactsBelow(contacts);
     Vec3d force = Vec3d::Zero(), torque = Vec3d::Zero();
     for (const Contact& c : contacts) {
         const double len = c.offset.norm();

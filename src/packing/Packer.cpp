@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -54,6 +55,11 @@ struct Proposal {
     VoxelSet solid;    ///< new solid when rotated
     VoxelSet scratch;  ///< rotation trial storage
     int64_t rotationsTried = 0, rotationsDone = 0;
+    /// Voxels that blocked this pellet's recent trials (kept across steps). A trial pose
+    /// that holds one of them while it is still occupied by another body is blocked, and
+    /// is rejected without the full probe: the answer is the probe's, only sooner.
+    std::array<Ijk, 8> blockers{};
+    int blockerCount = 0, blockerNext = 0;
 };
 
 struct Box {
@@ -99,17 +105,23 @@ public:
     {
         const Ijk to = detail::offsetIjk(mP.anchor, axis, sign);
         const VoxelSet& cur = current();
+        // A trial that must gather every contact needs the full probe.
+        if (!contacts && knownBlocker([&](const Ijk& b) { return detail::setContains(cur, to, b.i, b.j, b.k); }))
+            return false;
         bool blocked = false;
+        Ijk first{};
         Vec3d normal = Vec3d::Zero();
         normal[axis] = -double(sign);
         detail::probeDifference(mOcc, cur, to, &cur, mP.anchor, selfOrNull(), mSt.anchor,
                                 [&](int32_t i, int32_t j, int32_t k) {
+                                    if (!blocked) first = Ijk{i, j, k};
                                     blocked = true;
                                     if (!contacts) return false;
                                     contacts->push_back({Vec3d(i - mP.anchor.i, j - mP.anchor.j, k - mP.anchor.k), normal});
                                     return true;
                                 });
         if (!blocked) mP.anchor = to;
+        else noteBlocker(first);
         return !blocked;
     }
 
@@ -125,15 +137,25 @@ public:
         const VoxelSet& cur = current();
         const VoxelSet* self = selfOrNull();
         const Ijk at = mP.anchor;
+        const PosedColumns posed(*mSt.shape, pose, mH);
+        if (knownBlocker([&](const Ijk& b) { return posed.contains(b.i - at.i, b.j - at.j, b.k - at.k); }))
+            return false;
+        Ijk first{};
         const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH,
                                        [&](int32_t i, int32_t j, const Span* b, const Span* e) {
                                            const int32_t wi = i + at.i, wj = j + at.j;
                                            const Span *cb, *ce;
                                            detail::columnRuns(cur, at, wi, wj, cb, ce);
                                            return detail::probeColumn(mOcc, wi, wj, b, e, at.k, cb, ce, at.k, self,
-                                                                      mSt.anchor, [](int32_t, int32_t, int32_t) { return false; });
+                                                                      mSt.anchor, [&](int32_t wi2, int32_t wj2, int32_t k) {
+                                                                          first = Ijk{wi2, wj2, k};
+                                                                          return false;
+                                                                      });
                                        });
-        if (!free) return false;
+        if (!free) {
+            noteBlocker(first);
+            return false;
+        }
         std::swap(mP.solid, mP.scratch);
         mP.rotated = true;
         mP.rotation = q;
@@ -141,8 +163,46 @@ public:
         return true;
     }
 
+    void startContactsBelow(std::vector<Contact>& out) override
+    {
+        // The pose at the start of the turn is the one in the occupancy: no self to skip.
+        out.clear();
+        const Ijk& a = mSt.anchor;
+        const Vec3d up(0, 0, 1);
+        detail::probeDifference(mOcc, mSt.solid, detail::offsetIjk(a, 2, -1), &mSt.solid, a, nullptr, a,
+                                [&](int32_t i, int32_t j, int32_t k) {
+                                    out.push_back({Vec3d(i - a.i, j - a.j, k - a.k), up});
+                                    return true;
+                                });
+    }
+
 private:
     const VoxelSet& current() const { return mP.rotated ? mP.solid : mSt.solid; }
+
+    /// Remember a voxel that blocked a trial (a small ring buffer, no duplicates).
+    void noteBlocker(const Ijk& b)
+    {
+        for (int n = 0; n < mP.blockerCount; ++n)
+            if (sameIjk(mP.blockers[size_t(n)], b)) return;
+        mP.blockers[size_t(mP.blockerNext)] = b;
+        mP.blockerNext = (mP.blockerNext + 1) % int(mP.blockers.size());
+        mP.blockerCount = std::min(mP.blockerCount + 1, int(mP.blockers.size()));
+    }
+
+    /// @return true when a remembered blocker lies in the trial pose (@a inTrial) and is
+    /// occupied by another body now. The full probe would then find it (or another
+    /// blocker first): it visits every occupied voxel of the trial pose that is not the
+    /// current pose (free, so it holds no other body) and not this pellet's own voxels.
+    template <typename InTrial>
+    bool knownBlocker(InTrial&& inTrial) const
+    {
+        for (int n = 0; n < mP.blockerCount; ++n) {
+            const Ijk& b = mP.blockers[size_t(n)];
+            if (inTrial(b) && mOcc.any(b.i, b.j, b.k, b.k) && !detail::setContains(mSt.solid, mSt.anchor, b.i, b.j, b.k))
+                return true;
+        }
+        return false;
+    }
     /// The pellet's own voxels at the start of the step must be ignored once the trial
     /// pose differs from it (they are still set in the occupancy).
     const VoxelSet* selfOrNull() const

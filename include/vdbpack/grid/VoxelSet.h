@@ -76,6 +76,34 @@ private:
     std::vector<Span> mRuns;
 };
 
+/// The columns of @a shape at @a pose on the lattice of edge @a voxelSize, computed one
+/// at a time exactly as voxelize() computes them (voxelize() uses this class), so that a
+/// single voxel of a posed body can be tested without voxelising the rest.
+class PosedColumns {
+public:
+    PosedColumns(const Shape& shape, const Pose& pose, double voxelSize);
+
+    /// Index box of the columns that can hold voxels.
+    int32_t i0() const { return mI0; }
+    int32_t i1() const { return mI1; }
+    int32_t j0() const { return mJ0; }
+    int32_t j1() const { return mJ1; }
+
+    /// The runs (absolute k) of column (i, j), which must lie in the index box, into
+    /// @a runs (cleared first).
+    void column(int32_t i, int32_t j, std::vector<Span>& runs) const;
+    /// @return true when voxel (i, j, k) belongs to the voxelised body
+    bool contains(int32_t i, int32_t j, int32_t k) const;
+
+private:
+    const Shape& mShape;
+    double mH;
+    int32_t mCi, mCj, mCk, mI0, mI1, mJ0, mJ1, mK0, mK1;
+    Vec3d mFrac, mDirBody;
+    Eigen::Matrix3d mBodyFromWorld;
+    double mR2, mZRel0;
+};
+
 /// Voxelise @a shape at @a pose on the lattice of edge @a voxelSize (mm): the set of
 /// voxels whose centres lie inside the posed body. The shape is re-sampled at the pose
 /// (never rotated voxel by voxel), so no cracks or pinholes appear.

@@ -41,6 +41,12 @@ public:
     /// COM. @return true when carried out
     virtual bool tryRotate(const Vec3d& axis, double angle) = 0;
 
+    /// The collision points that a gravity trial (one voxel down) from the pose the pellet
+    /// had when this turn began finds, whatever the turn has done since, into @a out
+    /// (cleared first; empty when that trial is free). Lets a model gather the contacts of
+    /// its first, blocked gravity trial only once it needs them.
+    virtual void startContactsBelow(std::vector<Contact>& out) = 0;
+
     /// @return the largest rotation angle (radians) for which no point of the pellet
     ///         sweeps more than params().rotationCap voxels
     virtual double maxRotationAngle() const = 0;
