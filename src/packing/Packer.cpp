@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -106,8 +107,12 @@ public:
         const Ijk to = detail::offsetIjk(mP.anchor, axis, sign);
         const VoxelSet& cur = current();
         // A trial that must gather every contact needs the full probe.
-        if (!contacts && knownBlocker([&](const Ijk& b) { return detail::setContains(cur, to, b.i, b.j, b.k); }))
+        if (!contacts && knownBlocker([&](const Ijk& b) { return detail::setContains(cur, to, b.i, b.j, b.k); })) {
+            assert(!detail::probeDifference(mOcc, cur, to, &cur, mP.anchor, selfOrNull(), mSt.anchor,
+                                            [](int32_t, int32_t, int32_t) { return false; }) &&
+                   "a remembered blocker rejected a free move");
             return false;
+        }
         bool blocked = false;
         Ijk first{};
         Vec3d normal = Vec3d::Zero();
@@ -138,8 +143,18 @@ public:
         const VoxelSet* self = selfOrNull();
         const Ijk at = mP.anchor;
         const PosedColumns posed(*mSt.shape, pose, mH);
-        if (knownBlocker([&](const Ijk& b) { return posed.contains(b.i - at.i, b.j - at.j, b.k - at.k); }))
+        if (knownBlocker([&](const Ijk& b) { return posed.contains(b.i - at.i, b.j - at.j, b.k - at.k); })) {
+#ifndef NDEBUG // debug builds check the shortcut against the full trial
+            const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH, [&](int32_t i, int32_t j, const Span* b, const Span* e) {
+                const Span *cb, *ce;
+                detail::columnRuns(cur, at, i + at.i, j + at.j, cb, ce);
+                return detail::probeColumn(mOcc, i + at.i, j + at.j, b, e, at.k, cb, ce, at.k, self, mSt.anchor,
+                                           [](int32_t, int32_t, int32_t) { return false; });
+            });
+            assert(!free && "a remembered blocker rejected a free rotation");
+#endif
             return false;
+        }
         Ijk first{};
         const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH,
                                        [&](int32_t i, int32_t j, const Span* b, const Span* e) {

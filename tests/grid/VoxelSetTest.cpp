@@ -225,6 +225,38 @@ TEST(VoxelSet, VoxelizeIntoReusesTheSet)
     }
 }
 
+TEST(VoxelSet, PosedColumnsContainsExactlyTheVoxelisedVoxels)
+{
+    // The engine rejects rotation trials on one voxel through PosedColumns::contains();
+    // it must answer exactly what voxelize() builds, inside and outside the column box.
+    std::mt19937 rng(29);
+    const double h = 0.25;
+    const ShapePtr shapes[] = {makeRing(6.0, 6.0, 3.0), std::make_shared<Cylinder>(4.0, 3.0),
+                               std::make_shared<LobedExtrudate>(3, 1.5, 4.0)};
+    for (int q = 0; q < 6; ++q) {
+        const Shape& shape = *shapes[q % 3];
+        Pose p;
+        p.com = Vec3d(0.13 * q, -0.41, 1.7 + 0.05 * q);
+        p.rotation = randomRotation(rng);
+        const VoxelSet set = voxelize(shape, p, h);
+        // Brute force agrees with voxelize (tested above), so it names the members here.
+        const VoxelSet ref = bruteForce(shape, p, h);
+        ASSERT_TRUE(set == ref) << q;
+        const PosedColumns cols(shape, p, h);
+        size_t inside = 0;
+        const int32_t m = 3; // beyond the box on every side
+        for (int32_t i = set.i0() - m; i < set.i0() + set.ni() + m; ++i)
+            for (int32_t j = set.j0() - m; j < set.j0() + set.nj() + m; ++j)
+                for (int32_t k = set.kMin() - m; k <= set.kMax() + m; ++k) {
+                    const Vec3d c(voxelCentre(i, h), voxelCentre(j, h), voxelCentre(k, h));
+                    const bool member = shape.contains(p.bodyFromWorld(c));
+                    ASSERT_EQ(cols.contains(i, j, k), member) << q << " at " << i << " " << j << " " << k;
+                    inside += member;
+                }
+        EXPECT_EQ(inside, set.voxelCount()) << q;
+    }
+}
+
 TEST(VoxelSet, EqualityOperator)
 {
     std::mt19937 rng(21);
