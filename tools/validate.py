@@ -558,6 +558,9 @@ def geometry_line(by_mode):
     return f"d_pv {g['dpv_mm']:.2f} mm, d_ps {g['dps_mm']:.2f} mm, {voxels}."
 
 
+SHORT_BED = 0.9  # a bed settled below this fraction of the measured height is flagged
+
+
 def bed_sections(main, ref, svg_dir, svgs):
     if not any(b in main for b in HC_BEDS):
         return []
@@ -575,6 +578,14 @@ def bed_sections(main, ref, svg_dir, svgs):
         svgs[name] = radial_plot(bed, by_mode, min(3.5, x[-1]), ref[bed]["measured_bulk_voidage"])
         out += [f"### {bed.upper()} ({ref[bed]['shape']})", "", geometry_line(by_mode), ""]
         out += replicate_table(by_mode)
+        height = float(ref[bed]["bed_height_mm"])
+        short = [f"{r['mode']} seed {r['seed']} (H {r['summary']['packing_height_mm']:.0f} mm, "
+                 f"{r['summary']['bulk_slices']} bulk slices)"
+                 for rs in by_mode.values() for r in sorted(rs, key=lambda r: r["seed"])
+                 if r["summary"]["packing_height_mm"] < SHORT_BED * height]
+        if short:
+            out += [f"Settled below {SHORT_BED:.0%} of the measured bed height ({height:g} mm), so the bulk "
+                    f"figure comes from a thin zone: {', '.join(short)}.", ""]
         out += [f"![{bed.upper()} radial voidage]({svg_dir}/{name})", ""]
         out += extrema_table(by_mode, targets=True)
     return out
