@@ -62,6 +62,13 @@ std::vector<Option> makeOptions()
         "cross-section) reaches this height above the base; 0 = off; at most the container height",
         [](const Bed& b) { Value v; v.number = b.population.fillHeight; return v; },
         [](Bed& b, const Value& v) { b.population.fillHeight = v.number; }});
+    o.push_back({"feed", "fill_tolerance", ValueType::Number, "pellet diameters", Range::atLeast(0), {}, false,
+        "with fill_height: when every pellet is at rest and the surface has settled more than "
+        "this many pellet diameters (the largest d_pv) below fill_height, feeding resumes at "
+        "feed_rate until the surface reaches fill_height again (a top-up, as when pouring more); "
+        "a loose bed that settles far below the height it was poured to is topped up",
+        [](const Bed& b) { Value v; v.number = b.population.fillTolerance; return v; },
+        [](Bed& b, const Value& v) { b.population.fillTolerance = v.number; }});
 
     // [packing]
     using P = PackParams;

@@ -77,6 +77,7 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     j["pellets_moving"] = moving;
     j["bed_top_mm"] = res.bedTop;
     if (res.fillLevel > 0) j["fill_level_mm"] = res.fillLevel;
+    if (bed.population.fillHeight > 0) j["feed_top_ups"] = res.topUps;
     j["rotations_tried"] = res.rotationsTried;
     j["rotations_done"] = res.rotationsDone;
     j["commit_conflicts"] = res.commitConflicts;

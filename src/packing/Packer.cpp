@@ -335,6 +335,7 @@ private:
     double fillLevel() const;
     PackProgress progress(int64_t step) const;
     bool allSettled() const;
+    bool topUp(int64_t step);
 
     const Bed& mBed;
     PackOptions mOpt;
@@ -349,6 +350,8 @@ private:
     std::vector<Proposal> mProposals; ///< one per pellet, reused
     std::vector<size_t> mMobile;      ///< indices of pellets that take turns this step
     bool mFeeding = true;
+    int64_t mFeedFrom = 0;  ///< step from which the feed rate counts (a top-up restarts it)
+    long mFedAtResume = 0;  ///< pellets fed when it did
     long mTarget = 0;
     // The pellet waiting to enter.
     bool mPending = false;
@@ -489,8 +492,9 @@ void Engine::feed(int64_t step)
         mFeeding = mFeeding && fed < mTarget;
         return;
     }
-    // Feed rate: pellet n (0-based) may enter from step ceil(100 n / rate).
-    const long due = std::min(mTarget, long(std::floor(mParams.feedRate * double(step) / 100.0 + 1e-9)) + 1);
+    // Feed rate: pellet n (0-based) may enter from step ceil(100 n / rate); after a top-up
+    // began, counted from that step and that pellet.
+    const long due = std::min(mTarget, mFedAtResume + long(std::floor(mParams.feedRate * double(step - mFeedFrom) / 100.0 + 1e-9)) + 1);
     if (!mPending && fed < due) {
         const long n = fed;
         mPendingKind = mPlan.kindOf(n);
@@ -599,6 +603,21 @@ bool Engine::allSettled() const
     return true;
 }
 
+/// At the end of a run that fed to a fill height: when the settled surface lies more than
+/// fill_tolerance pellet diameters below it, resume feeding. @return true when it resumed
+bool Engine::topUp(int64_t step)
+{
+    const Population& pop = mBed.population;
+    if (pop.fillHeight <= 0 || mFeeding || long(mPellets.size()) >= mTarget) return false;
+    mFillLevel = fillLevel();
+    if (mFillLevel >= pop.fillHeight - pop.fillTolerance * mD) return false;
+    mFeeding = true;
+    mFeedFrom = step + 1;
+    mFedAtResume = long(mPellets.size());
+    ++mResult.topUps;
+    return true;
+}
+
 PackProgress Engine::progress(int64_t step) const
 {
     PackProgress pr;
@@ -665,7 +684,7 @@ PackResult Engine::run()
             break;
         }
         const bool feedingDone = !mFeeding || long(mPellets.size()) >= mTarget;
-        if (feedingDone && !mPending && allSettled()) {
+        if (feedingDone && !mPending && allSettled() && !topUp(step)) {
             stopped = "complete";
             ++step;
             break;
@@ -697,6 +716,9 @@ PackResult Engine::run()
     res.fed = long(mPellets.size());
     if (stopped == "complete") {
         res.message = "packed " + std::to_string(res.fed) + " pellets; all at rest or locked after " + std::to_string(step) + " steps";
+        if (res.topUps > 0)
+            res.message += " (topped up " + std::to_string(res.topUps) + (res.topUps == 1 ? " time" : " times") +
+                           ": the bed settled more than feed.fill_tolerance below feed.fill_height)";
     } else if (stopped == "max_steps") {
         res.message = "stopped at max_steps = " + std::to_string(mParams.maxSteps) + " with " + std::to_string(res.fed) +
                       " pellets fed; raise [packing] max_steps to let the bed settle";

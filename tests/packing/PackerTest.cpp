@@ -221,6 +221,34 @@ TEST(PackerTest, FillHeightStopsFeeding)
     expectValidBed(bed, res);
 }
 
+TEST(PackerTest, FillHeightTopsUpABedThatSettledBelowIt)
+{
+    // Walk beds stay loose while pellets pour in (they hop with p_r) and settle once the
+    // feeding stops. Without top-ups this one ends below the height it was poured to; with
+    // a tolerance of 0 feeding resumes until the settled surface reaches the fill height.
+    Bed bed = smallBed(std::make_shared<Cylinder>(4.0, 4.0), 0, 0.4, 16.0, 60.0, PackMode::Walk);
+    bed.population.kinds[0].count = 0;
+    bed.population.kinds[0].fraction = 1.0;
+    bed.population.totalCount = 0;
+    bed.population.fillHeight = 12.0;
+    bed.packing.settleSteps = 300;
+
+    bed.population.fillTolerance = 100.0; // never
+    const PackResult once = packBed(bed);
+    ASSERT_EQ(once.stopped, "complete");
+    ASSERT_LT(once.fillLevel, 12.0) << "the scenario must settle below the fill height; fed " << once.fed;
+    EXPECT_EQ(once.topUps, 0);
+
+    bed.population.fillTolerance = 0.0;
+    const PackResult topped = packBed(bed);
+    ASSERT_EQ(topped.stopped, "complete");
+    EXPECT_GE(topped.topUps, 1);
+    EXPECT_GE(topped.fillLevel, 12.0);
+    EXPECT_GT(topped.fed, once.fed);
+    EXPECT_NE(topped.message.find("topped up"), std::string::npos) << topped.message;
+    expectValidBed(bed, topped);
+}
+
 TEST(PackerTest, MixtureFeedsEveryKindInItsCount)
 {
     Bed bed = smallBed(std::make_shared<Sphere>(5.0), 6, 0.5, 24.0, 50.0, PackMode::Cgp);

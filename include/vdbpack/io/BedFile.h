@@ -54,6 +54,9 @@ struct Population {
     std::vector<PelletKind> kinds;
     long totalCount = 0;     ///< pellets to feed in all; 0 = until fillHeight is reached
     double fillHeight = 0;   ///< stop feeding when the bed top reaches this height (mm); 0 = off
+    /// pellet diameters (largest d_pv): when the bed has settled more than this below
+    /// fillHeight, feeding resumes (a top-up) until the surface reaches it again
+    double fillTolerance = 0.75;
 };
 
 /// @return the number of pellets of each kind to feed: the kinds' counts when they have

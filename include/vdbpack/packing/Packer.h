@@ -82,6 +82,7 @@ struct PackResult {
     int64_t turns = 0;                 ///< pellet turns played
     int64_t rotationsTried = 0, rotationsDone = 0;
     int64_t commitConflicts = 0;       ///< turns rejected because of a neighbour's move in the same step
+    int topUps = 0;                    ///< times feeding resumed after the bed settled below the fill height
 };
 
 /// Pack @a bed. Never throws for a run that merely stops early (see PackResult::stopped);
