@@ -283,7 +283,8 @@ def load_section(section, work, key, excluded):
                       "run": json.loads((folder / "run.json").read_text()),
                       "summary": json.loads((folder / "summary.json").read_text())}
             out.setdefault(bed, {}).setdefault(rec[key], []).append(result)
-    return out
+    order = (lambda k: MODES.index(k) if k in MODES else len(MODES)) if key == "mode" else (lambda k: k)
+    return {bed: dict(sorted(parts.items(), key=lambda kv: order(kv[0]))) for bed, parts in out.items()}
 
 
 def mean_sd(values):
