@@ -19,10 +19,11 @@ of the bed file (WORK/<res>/<bed>/bed.toml) with those thicknesses raised to one
 analysis.rings=floor(R / voxel size) is passed. The report lists every adaptation.
 
 The report is regenerated from WORK/index.json, which lists the runs of each section:
-  - main: per bed the runs of the latest invocation that packed it. Beds packed by earlier
+  - main: per bed and mode the runs of the latest invocation that packed them, so
+    `--modes cgp` replaces a bed's cgp runs and keeps its walk runs. Runs of earlier
     invocations are kept when those used the same --set values, else dropped from the
     report (the run folders stay); each table says which voxel size its runs used.
-  - study: per bed the resolution-study runs, kept the same way (same --set values).
+  - study: per bed and voxel size the resolution-study runs, kept the same way.
 --resolution-study alone runs the study only (the main sections stay as they were); with
 an explicit --beds it runs both. A run whose folder was later overwritten by a different
 command is left out of the report with a note. --reuse skips runs whose run.json and
