@@ -142,31 +142,25 @@ public:
         const VoxelSet& cur = current();
         const VoxelSet* self = selfOrNull();
         const Ijk at = mP.anchor;
+        Ijk first{};
+        auto probe = [&](int32_t i, int32_t j, const Span* b, const Span* e) {
+            const int32_t wi = i + at.i, wj = j + at.j;
+            const Span *cb, *ce;
+            detail::columnRuns(cur, at, wi, wj, cb, ce);
+            return detail::probeColumn(mOcc, wi, wj, b, e, at.k, cb, ce, at.k, self, mSt.anchor,
+                                       [&](int32_t hi, int32_t hj, int32_t hk) {
+                                           first = Ijk{hi, hj, hk};
+                                           return false;
+                                       });
+        };
         const PosedColumns posed(*mSt.shape, pose, mH);
         if (knownBlocker([&](const Ijk& b) { return posed.contains(b.i - at.i, b.j - at.j, b.k - at.k); })) {
 #ifndef NDEBUG // debug builds check the shortcut against the full trial
-            const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH, [&](int32_t i, int32_t j, const Span* b, const Span* e) {
-                const Span *cb, *ce;
-                detail::columnRuns(cur, at, i + at.i, j + at.j, cb, ce);
-                return detail::probeColumn(mOcc, i + at.i, j + at.j, b, e, at.k, cb, ce, at.k, self, mSt.anchor,
-                                           [](int32_t, int32_t, int32_t) { return false; });
-            });
-            assert(!free && "a remembered blocker rejected a free rotation");
+            assert(!voxelizeInto(mP.scratch, *mSt.shape, pose, mH, probe) && "a remembered blocker rejected a free rotation");
 #endif
             return false;
         }
-        Ijk first{};
-        const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH,
-                                       [&](int32_t i, int32_t j, const Span* b, const Span* e) {
-                                           const int32_t wi = i + at.i, wj = j + at.j;
-                                           const Span *cb, *ce;
-                                           detail::columnRuns(cur, at, wi, wj, cb, ce);
-                                           return detail::probeColumn(mOcc, wi, wj, b, e, at.k, cb, ce, at.k, self,
-                                                                      mSt.anchor, [&](int32_t wi2, int32_t wj2, int32_t k) {
-                                                                          first = Ijk{wi2, wj2, k};
-                                                                          return false;
-                                                                      });
-                                       });
+        const bool free = voxelizeInto(mP.scratch, *mSt.shape, pose, mH, probe);
         if (!free) {
             noteBlocker(first);
             return false;

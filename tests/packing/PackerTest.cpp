@@ -203,13 +203,24 @@ TEST(PackerTest, InterruptStopsCleanly)
     expectValidBed(bed, res);
 }
 
-TEST(PackerTest, FillHeightStopsFeeding)
+namespace {
+
+/// 4 mm cylinders fed by fill height (12 mm) into a 16 mm column, no count.
+Bed fillHeightBed(PackMode mode)
 {
-    Bed bed = smallBed(std::make_shared<Cylinder>(4.0, 4.0), 0, 0.4, 16.0, 60.0, PackMode::Cgp);
+    Bed bed = smallBed(std::make_shared<Cylinder>(4.0, 4.0), 0, 0.4, 16.0, 60.0, mode);
     bed.population.kinds[0].count = 0;
     bed.population.kinds[0].fraction = 1.0;
     bed.population.totalCount = 0;
     bed.population.fillHeight = 12.0;
+    return bed;
+}
+
+} // namespace
+
+TEST(PackerTest, FillHeightStopsFeeding)
+{
+    Bed bed = fillHeightBed(PackMode::Cgp);
     const PackResult res = packBed(bed);
     EXPECT_EQ(res.stopped, "complete");
     // The surface (median pellet top) reached the fill height, and feeding stopped within
@@ -226,11 +237,7 @@ TEST(PackerTest, FillHeightTopsUpABedThatSettledBelowIt)
     // Walk beds stay loose while pellets pour in (they hop with p_r) and settle once the
     // feeding stops. Without top-ups this one ends below the height it was poured to; with
     // a tolerance of 0 feeding resumes until the settled surface reaches the fill height.
-    Bed bed = smallBed(std::make_shared<Cylinder>(4.0, 4.0), 0, 0.4, 16.0, 60.0, PackMode::Walk);
-    bed.population.kinds[0].count = 0;
-    bed.population.kinds[0].fraction = 1.0;
-    bed.population.totalCount = 0;
-    bed.population.fillHeight = 12.0;
+    Bed bed = fillHeightBed(PackMode::Walk);
     bed.packing.settleSteps = 300;
 
     bed.population.fillTolerance = 100.0; // never
