@@ -22,3 +22,11 @@ target_compile_definitions(vdbpack_tests PRIVATE
   VDBPACK_BINARY="$<TARGET_FILE:vdbpack_cli>")
 target_link_libraries(vdbpack_tests PRIVATE vdbpack::vdbpack GTest::gtest vdbpack_warnings)
 gtest_discover_tests(vdbpack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The report rules of tools/validate.py (any Python 3.11+, no pyopenvdb needed).
+find_package(Python3 3.11 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME validate_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_validate.py)
+else()
+  message(WARNING "Python 3.11 not found: the tools/validate.py tests are not run")
+endif()

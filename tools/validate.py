@@ -56,7 +56,6 @@ GROUPS = {"hc": HC_BEDS, "shell": SHELL_BEDS, "all": HC_BEDS + SHELL_BEDS}
 MODES = ["cgp", "walk"]
 COLOURS = {"cgp": "#1f77b4", "walk": "#d62728"}
 PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
-EXTREMUM_RISE = 0.02  # voidage change that confirms a first minimum or first peak
 
 
 class Failure(Exception):
@@ -305,22 +304,22 @@ def mean_profile(results):
     return x, [m for m, _ in stats], [s for _, s in stats]
 
 
-def first_extrema(y):
-    """Indexes of the first minimum and first peak (None when not found), see the report."""
-    lo = 0
-    for i in range(1, len(y)):
-        if y[i] < y[lo]:
-            lo = i
-        elif y[i] >= y[lo] + EXTREMUM_RISE:
-            break
-    else:
+def first_extrema(x, y):
+    """Indexes of the first minimum and first peak of a profile (x in d_pv, the wall ring
+    first), None when not found. The rule of vdbpack's own analysis (docs/analysis.md): the
+    lowest ring within 1 d_pv of the wall, if below the wall ring, then the highest ring
+    within 1 d_pv after it. A ring bed's shallower dip near the wall (the holes of rings
+    standing on edge there) is not taken for the first minimum."""
+    near = [i for i in range(len(y)) if x[i] <= 1.0]
+    if len(y) < 3 or not near:
         return None, None
-    hi = lo
-    for i in range(lo + 1, len(y)):
-        if y[i] > y[hi]:
-            hi = i
-        elif y[i] <= y[hi] - EXTREMUM_RISE:
-            break
+    lo = min(near, key=lambda i: (y[i], i))
+    if not y[lo] < y[0]:
+        return None, None
+    after = [i for i in range(lo + 1, len(y)) if x[i] <= x[lo] + 1.0]
+    hi = max(after, key=lambda i: (y[i], -i), default=None)
+    if hi is not None and not y[hi] > y[lo]:
+        hi = None
     return lo, hi
 
 
@@ -534,7 +533,7 @@ def extrema_table(by_mode, targets):
     rows = []
     for mode, results in by_mode.items():
         x, y, _ = mean_profile(results)
-        lo, hi = first_extrema(y)
+        lo, hi = first_extrema(x, y)
         row = [mode, fmt(y[0]), "–" if lo is None else f"{x[lo]:.2f} d_pv, {y[lo]:.3f}",
                "–" if hi is None else f"{x[hi]:.2f} d_pv, {y[hi]:.3f}"]
         if targets:
@@ -568,11 +567,11 @@ def bed_sections(main, ref, svg_dir, svgs):
         return []
     out = ["## The conventional beds one by one", "",
            f"Radial profiles: the replicates' `radial.csv` averaged ring by ring, the band is ± one "
-           f"stdev across replicates. First minimum (of the mean profile): the lowest ring reached "
-           f"from the wall before the profile rises by {EXTREMUM_RISE} or more; first peak: the "
-           f"highest ring after it before the profile falls by {EXTREMUM_RISE} or more (vdbpack's "
-           f"own figures in summary.json use another rule, docs/analysis.md). The targets take "
-           f"d_p as d_pv.", ""]
+           f"stdev across replicates. First minimum (of the mean profile): the lowest ring within "
+           f"1 d_pv of the wall; first peak: the highest ring within 1 d_pv after it (the rule of "
+           f"vdbpack's own summary.json, docs/analysis.md). The ring beds also show a shallower "
+           f"dip nearer the wall, from the holes of rings standing on edge there. The targets "
+           f"take d_p as d_pv.", ""]
     for bed in (b for b in HC_BEDS if b in main):
         by_mode = main[bed]
         name = f"{bed}-radial.svg"
