@@ -644,7 +644,7 @@ def shell_section(main, svg_dir, svgs):
 def study_section(study, svg_dir, svgs):
     if not study:
         return []
-    rows, advice, needed = [], [], []
+    rows, advice, needed, unconverged = [], [], [], []
     for bed, by_size in study.items():
         sizes = sorted(by_size)
         means = {h: bulk(by_size[h]) for h in sizes}
@@ -660,9 +660,16 @@ def study_section(study, svg_dir, svgs):
                          f"{means[h][0] - finest:+.3f}",
                          fmt(statistics.median(r["run"]["wall_seconds"] for r in results), 1),
                          fmt(statistics.median(r["run"]["peak_memory_mb"] for r in results), 0)])
-        advice.append(f"- {bed.upper()}: {good:g} mm ({dpv / good:.1f} voxels per d_pv) is the "
-                      f"coarsest size whose mean bulk voidage, and that of every finer size, is "
-                      f"within 0.01 of the finest size's ({sizes[0]:g} mm)")
+        if good == sizes[0] and len(sizes) > 1:
+            advice.append(f"- {bed.upper()}: not converged within 0.01 at the sizes studied: the next "
+                          f"coarser size, {sizes[1]:g} mm, differs from the finest, {sizes[0]:g} mm "
+                          f"({dpv / good:.1f} voxels per d_pv), by {means[sizes[1]][0] - finest:+.3f}; "
+                          f"a finer size would tell where it settles")
+            unconverged.append(bed.upper())
+        else:
+            advice.append(f"- {bed.upper()}: {good:g} mm ({dpv / good:.1f} voxels per d_pv) is the "
+                          f"coarsest size whose mean bulk voidage, and that of every finer size, is "
+                          f"within 0.01 of the finest size's ({sizes[0]:g} mm)")
         needed.append(dpv / good)
     svgs["resolution.svg"] = study_plot(study)
     out = ["## Resolution study", "",
@@ -673,7 +680,8 @@ def study_section(study, svg_dir, svgs):
     out += [f"![bulk voidage against resolution]({svg_dir}/resolution.svg)", ""] + advice
     if len(needed) > 1:
         out.append(f"- advice: use at least {max(needed):.1f} voxels per d_pv (the most any study "
-                   f"bed needed)")
+                   f"bed needed" + (f"; {', '.join(unconverged)} had not converged even there"
+                                    if unconverged else "") + ")")
     return out + [""]
 
 
