@@ -13,6 +13,7 @@ add_executable(vdbpack_tests
   packing/PackerTest.cpp
   packing/PhysicsTest.cpp
   packing/OccupancyTest.cpp
+  packing/MotionModelTest.cpp
   analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalyzeBedTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp
   cli/CliTest.cpp cli/ValidationSmokeTest.cpp
 )

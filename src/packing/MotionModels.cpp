@@ -2,6 +2,7 @@
 /// @brief The walk and cgp motion models of spec section 5.
 #include <vdbpack/packing/MotionModel.h>
 
+#include <cassert>
 #include <cmath>
 #include <cstdlib>
 
@@ -25,33 +26,6 @@ bool moveWithRebound(TurnContext& ctx, int axis, int sign)
 /// The 8 sideways (horizontal) lattice directions.
 constexpr int SIDE_X[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int SIDE_Y[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-
-/// One slide trial in horizontal direction @a dir (0..7: the 8 neighbours in the xy plane):
-/// up to @a reach sideways steps, each followed by a gravity trial; a slope of 1 in n is
-/// found within n steps. @return true when a gravity trial succeeded (the pellet went down);
-/// otherwise the sideways steps are undone, all y steps and then all x steps. For a
-/// diagonal direction that is not the way the pellet came, so an undo step can be blocked
-/// and leave the pellet short of its start (at a free pose, reached by unit moves). Undoing
-/// along the path taken would always succeed; it changes the beds, so it waits for the next
-/// validation run (docs/engine.md).
-bool slide(TurnContext& ctx, uint32_t dir, int reach)
-{
-    const int d[2] = {SIDE_X[dir], SIDE_Y[dir]};
-    int done[2] = {0, 0};
-    for (int step = 0; step < reach; ++step) {
-        bool ok = true;
-        for (int axis = 0; axis < 2 && ok; ++axis) {
-            if (d[axis] == 0) continue;
-            ok = ctx.tryMove(axis, d[axis]);
-            if (ok) done[axis] += d[axis];
-        }
-        if (!ok) break;
-        if (ctx.tryMove(2, -1)) return true;
-    }
-    for (int axis = 1; axis >= 0; --axis)
-        for (int n = std::abs(done[axis]); n > 0; --n) ctx.tryMove(axis, done[axis] > 0 ? -1 : 1);
-    return false;
-}
 
 } // namespace
 
@@ -78,6 +52,29 @@ void walkTurn(TurnContext& ctx)
     }
 }
 
+bool slideTrial(TurnContext& ctx, uint32_t dir, int reach)
+{
+    const int d[2] = {SIDE_X[dir], SIDE_Y[dir]};
+    // Axes of the steps taken, in order (at most 2 per sideways step).
+    thread_local std::vector<int> path;
+    path.clear();
+    for (int step = 0; step < reach; ++step) {
+        bool ok = true;
+        for (int axis = 0; axis < 2 && ok; ++axis) {
+            if (d[axis] == 0) continue;
+            ok = ctx.tryMove(axis, d[axis]);
+            if (ok) path.push_back(axis);
+        }
+        if (!ok) break;
+        if (ctx.tryMove(2, -1)) return true;
+    }
+    for (auto it = path.rbegin(); it != path.rend(); ++it) {
+        [[maybe_unused]] const bool back = ctx.tryMove(*it, -d[*it]);
+        assert(back && "a slide undo step was blocked on the way it came");
+    }
+    return false;
+}
+
 void CgpModel::turn(TurnContext& ctx) const
 {
     // 1. Gravity trial; success is the whole translation of the turn (free fall). Its
@@ -94,7 +91,7 @@ void CgpModel::turn(TurnContext& ctx) const
         walkTurn(ctx);
         return;
     }
-    if (rng.chance(ctx.params().slideProbability) && slide(ctx, rng.below(8), ctx.params().slideReach)) return;
+    if (rng.chance(ctx.params().slideProbability) && slideTrial(ctx, rng.below(8), ctx.params().slideReach)) return;
 
     // 2. Forces along contact-to-COM lines from the contacts of the gravity trial, torques
     //    from the contact-face normals.

@@ -72,6 +72,14 @@ std::unique_ptr<MotionModel> makeMotionModel(PackMode mode);
 /// for its taps.
 void walkTurn(TurnContext& ctx);
 
+/// One slide trial of cgp in horizontal direction @a dir (0..7, counter-clockwise from +x:
+/// the 8 neighbours in the xy plane): up to @a reach sideways steps, each followed by a
+/// gravity trial; a slope of 1 in n is found within n steps. @return true when a gravity
+/// trial succeeded (the pellet went down); otherwise the sideways steps are undone in
+/// reverse order, back along the path taken. Every pose on that path was free against
+/// the step's occupancy, so the undo always succeeds and the pellet ends where it began.
+bool slideTrial(TurnContext& ctx, uint32_t dir, int reach);
+
 /// Original DigiPac random walk (spec 5.1).
 class WalkModel final : public MotionModel {
 public:
