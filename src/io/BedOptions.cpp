@@ -83,7 +83,13 @@ std::vector<Option> makeOptions()
         "carried out (0 = never up; larger values stand in for tapping and give denser beds)",
         pk, &P::reboundProbability));
     o.push_back(numberField("packing", "feed_rate", "pellets per 100 steps", Range::positive(),
-        "pellets fed per 100 time steps", pk, &P::feedRate));
+        "pellets fed per 100 time steps at voxel size feed_rate_voxel (scaled at other sizes)",
+        pk, &P::feedRate));
+    o.push_back(numberField("packing", "feed_rate_voxel", "mm", Range::atLeast(0),
+        "the voxel size at which feed_rate holds (the paper's 0.2 mm); at voxel size h the "
+        "engine feeds feed_rate x h / feed_rate_voxel pellets per 100 steps, so that pellets "
+        "fall as far between two entries at any voxel size (a rate per step pours faster, and "
+        "packs looser, the finer the voxels); 0 = feed_rate per 100 steps at any voxel size", pk, &P::feedRateVoxel));
     o.push_back(numberField("packing", "orifice_ratio", "", Range{0, 1, true, false},
         "fraction of the container diameter over which pellets enter (1 = the whole "
         "cross-section)", pk, &P::orificeRatio));

@@ -65,6 +65,7 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     j["mode"] = toString(bed.packing.mode);
     j["threads"] = info.threads;
     j["parameters"] = effectiveParameters(bed);
+    j["feed_rate_per_100_steps"] = effectiveFeedRate(bed.packing, bed.voxelSize);
     j["stopped"] = res.stopped;
     j["message"] = res.message;
     j["steps"] = res.steps;

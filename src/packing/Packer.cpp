@@ -287,6 +287,7 @@ class Engine {
 public:
     Engine(const Bed& bed, const PackOptions& opt)
         : mBed(bed), mOpt(opt), mParams(bed.packing), mH(bed.voxelSize), mD(bed.pelletDiameter()),
+          mFeedRate(effectiveFeedRate(bed.packing, bed.voxelSize)),
           mModel(makeMotionModel(bed.packing.mode)), mPlan(bed.population, bed.packing.seed),
           mOcc(makeOccupancy(*bed.container, bed.voxelSize))
     {
@@ -336,6 +337,7 @@ private:
     const PackParams& mParams;
     double mH;
     double mD;
+    double mFeedRate; ///< pellets per 100 steps at this voxel size
     std::unique_ptr<MotionModel> mModel;
     FeedPlan mPlan;
     Occupancy mOcc;
@@ -486,9 +488,9 @@ void Engine::feed(int64_t step)
         mFeeding = mFeeding && fed < mTarget;
         return;
     }
-    // Feed rate: pellet n (0-based) may enter from step ceil(100 n / rate); after a top-up
+    // Feed rate (effectiveFeedRate): pellet n (0-based) may enter from step ceil(100 n / rate); after a top-up
     // began, counted from that step and that pellet.
-    const long due = std::min(mTarget, mFedAtResume + long(std::floor(mParams.feedRate * double(step - mFeedFrom) / 100.0 + 1e-9)) + 1);
+    const long due = std::min(mTarget, mFedAtResume + long(std::floor(mFeedRate * double(step - mFeedFrom) / 100.0 + 1e-9)) + 1);
     if (!mPending && fed < due) {
         const long n = fed;
         mPendingKind = mPlan.kindOf(n);

@@ -2,14 +2,15 @@
 /// @brief The CI smoke version of the validation run (tools/validate.py, docs/validation.md):
 /// bed HC1 (solid 12.7 mm cylinders in the 103 mm column, measured bulk voidage 0.380)
 /// packed once in cgp mode with the default parameters at coarse 0.5 mm voxels (25 per
-/// pellet diameter, about a minute of CPU), then analysed. The test fails when the bulk
+/// pellet diameter, about 20 s of CPU), then analysed. The test fails when the bulk
 /// voidage leaves the band below.
 ///
-/// The band: at 0.5 mm the default cgp gave HC1 bulk voidages 0.3914, 0.4003, 0.3836 and
-/// 0.3981 for seeds 1-4 (mean 0.393, seed-to-seed stdev 0.0075; commit 6ff144d; the
-/// resolution study in docs/validation.md has seeds 1-2). A change that alters the random
-/// streams changes the bed as a new seed would, so the band is the mean +- 4 seed stdevs
-/// (+- 0.030). It excludes the two failure modes seen while tuning (docs/engine.md): the
+/// The band: at 0.5 mm the default cgp (feed rate scaled to the 0.2 mm pour, slides undone
+/// along their path) gave HC1 bulk voidages 0.3851, 0.4020, 0.4216 and 0.4134 for seeds
+/// 1-4 (mean 0.406, seed-to-seed stdev 0.016; `vdbpack pack data/beds/hc1.toml --seed S
+/// grid.voxel_size=0.5`, 16-21 s of CPU each). A change that alters the random streams
+/// changes the bed as a new seed would, so the band is the mean +- 3 seed stdevs
+/// (+- 0.047). It excludes the two failure modes seen while tuning (docs/engine.md): the
 /// spec's cgp without taps (a quench, 0.51 at 0.5 mm) and a walk annealed without
 /// locking (0.33). Seed 1 packs the same bed at any thread count.
 #include <gtest/gtest.h>
@@ -26,9 +27,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double SMOKE_MEAN = 0.393;     // seeds 1-4 at 0.5 mm, see above
-constexpr double SMOKE_SEED_SD = 0.0075; // their sample stdev
-constexpr double SMOKE_HALF_BAND = 4 * SMOKE_SEED_SD;
+constexpr double SMOKE_MEAN = 0.406;    // seeds 1-4 at 0.5 mm, see above
+constexpr double SMOKE_SEED_SD = 0.016; // their sample stdev
+constexpr double SMOKE_HALF_BAND = 3 * SMOKE_SEED_SD;
 
 } // namespace
 

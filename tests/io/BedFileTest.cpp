@@ -520,7 +520,7 @@ TEST_F(BedFileTest, ReboundProbabilityMustBeAProbability)
 TEST_F(BedFileTest, FeedRateMustBePositive)
 {
     const std::string msg = loadError("rate.toml", std::string(MINIMAL) + "\n[packing]\nfeed_rate = 0\n");
-    expectContains(msg, {"rate.toml:16: [packing] feed_rate = 0: expected a number > 0 (feed_rate: pellets fed per 100 time steps)"});
+    expectContains(msg, {"rate.toml:16: [packing] feed_rate = 0: expected a number > 0 (feed_rate: pellets fed per 100 time steps at voxel size feed_rate_voxel (scaled at other sizes))"});
 }
 
 TEST_F(BedFileTest, OrificeRatioMustBeInZeroToOne)

@@ -29,6 +29,7 @@ inline Bed smallBed(ShapePtr shape, long count, double voxel, double columnD, do
     bed.packing.mode = mode;
     bed.packing.seed = seed;
     bed.packing.feedRate = 10;
+    bed.packing.feedRateVoxel = 0; // 10 per 100 steps at every voxel size of these tests
     bed.packing.settleSteps = 40;
     bed.packing.maxSteps = 30000;
     return bed;

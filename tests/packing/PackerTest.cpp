@@ -178,6 +178,35 @@ TEST(PackerTest, MaxStepsStopsTheRun)
     expectValidBed(bed, res);
 }
 
+TEST(PackerTest, FeedRateHoldsAtFeedRateVoxelAndScalesWithTheVoxelSize)
+{
+    PackParams p;
+    p.feedRate = 3.0;
+    p.feedRateVoxel = 0.2;
+    EXPECT_EQ(effectiveFeedRate(p, 0.2), 3.0); // exactly: beds at the reference size do not change
+    EXPECT_DOUBLE_EQ(effectiveFeedRate(p, 0.5), 7.5);
+    p.feedRateVoxel = 0;
+    EXPECT_EQ(effectiveFeedRate(p, 0.5), 3.0);
+
+    // At 0.5 mm voxels, 1 per 100 steps meant at 0.25 mm is 2 per 100 steps: the same bed
+    // as 2 per 100 steps given per step, and twice as many pellets fed by a given step as
+    // 1 per 100 steps given per step.
+    auto run = [](double rate, double rateVoxel) {
+        Bed bed = smallBed(std::make_shared<Sphere>(4.0), 40, 0.5, 40.0, 120.0, PackMode::Walk);
+        bed.packing.feedRate = rate;
+        bed.packing.feedRateVoxel = rateVoxel;
+        bed.packing.maxSteps = 420;
+        return packBed(bed);
+    };
+    const PackResult scaled = run(1.0, 0.25), literal2 = run(2.0, 0), literal1 = run(1.0, 0);
+    EXPECT_EQ(scaled.fed, 9); // pellets 0..8 are due by step 420 at 2 per 100
+    EXPECT_EQ(literal1.fed, 5);
+    ASSERT_EQ(scaled.fed, literal2.fed);
+    for (size_t n = 0; n < scaled.pellets.size(); ++n) {
+        EXPECT_EQ(scaled.pellets[n].pose.com, literal2.pellets[n].pose.com) << "pellet " << n + 1;
+    }
+}
+
 namespace {
 class StopAfter final : public PackObserver {
 public:
@@ -223,9 +252,12 @@ TEST(PackerTest, FillHeightStopsFeeding)
     Bed bed = fillHeightBed(PackMode::Cgp);
     const PackResult res = packBed(bed);
     EXPECT_EQ(res.stopped, "complete");
-    // The surface (median pellet top) reached the fill height, and feeding stopped within
-    // about a pellet of it; the highest resting centre lies above the surface's midplane.
-    EXPECT_GE(res.fillLevel, 12.0);
+    // Feeding stopped when the surface (median pellet top) reached the fill height, within
+    // about a pellet of it. The bed settles on after that, but never more than
+    // fill_tolerance below it: that would have started a top-up. The highest resting
+    // centre lies above the surface's midplane.
+    const double tolerance = bed.population.fillTolerance * bed.pelletDiameter();
+    EXPECT_GE(res.fillLevel, 12.0 - tolerance);
     EXPECT_LT(res.fillLevel, 12.0 + 4.0);
     EXPECT_GT(res.bedTop, 12.0 - 4.0);
     EXPECT_GT(res.fed, 5);

@@ -13,10 +13,19 @@ enum class PackMode { Walk, Cgp };
 /// @return "walk" or "cgp"
 const char* toString(PackMode mode);
 
+struct PackParams;
+
+/// Pellets fed per 100 time steps at voxel size @a h (mm): feedRate x h / feedRateVoxel,
+/// or feedRate when feedRateVoxel is 0. A pellet falls one voxel per step, so this keeps
+/// the pour the same in mm of fall per pellet at every voxel size (docs/engine.md); at
+/// h == feedRateVoxel it is feedRate exactly.
+double effectiveFeedRate(const PackParams& params, double h);
+
 struct PackParams {
     PackMode mode = PackMode::Cgp;      ///< motion model
     double reboundProbability = 0.4;    ///< p_r in [0, 1]: chance that a +z move component is carried out
-    double feedRate = 3.0;              ///< pellets fed per 100 time steps, > 0
+    double feedRate = 3.0;              ///< pellets fed per 100 time steps at voxel size feedRateVoxel, > 0
+    double feedRateVoxel = 0.2;         ///< mm: voxel size at which feedRate holds (see effectiveFeedRate); 0 = at any
     double orificeRatio = 1.0;          ///< fraction (0, 1] of the column diameter pellets enter over
     double dropHeight = 1.0;            ///< release gap above the bed top, in pellet diameters (largest d_pv), >= 0
     uint64_t seed = 1;                  ///< random seed
