@@ -4,7 +4,6 @@
 
 #include <cassert>
 #include <cmath>
-#include <cstdlib>
 
 namespace vdbpack {
 
