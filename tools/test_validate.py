@@ -1,4 +1,4 @@
-"""Unit tests of tools/validate.py's profile rules (run by ctest: python3 tools/test_validate.py)."""
+"""Unit tests of tools/validate.py's profile and resolution rules (run by ctest: python3 tools/test_validate.py)."""
 import importlib.util
 import unittest
 from pathlib import Path
@@ -43,6 +43,26 @@ class FirstExtrema(unittest.TestCase):
     def test_no_peak_when_the_profile_only_falls(self):
         x, y = rings(0.1, [0.9, 0.8, 0.7, 0.6, 0.5])
         self.assertEqual(validate.first_extrema(x, y), (4, None))
+
+
+def runs(res, *voidages):
+    return [{"res": res, "summary": {"bulk_voidage": v}} for v in voidages]
+
+
+class StudyOffsets(unittest.TestCase):
+    def test_offset_of_the_shell_voxel_size_against_the_finest(self):
+        main = {"ta1": {"cgp": runs(0.45, 0.40, 0.41)}, "ca3": {"cgp": runs(0.45, 0.33)}}
+        study = {"ta1": {0.2: runs(0.2, 0.43, 0.44), 0.3: runs(0.3, 0.42), 0.45: runs(0.45, 0.41, 0.42, 0.40)}}
+        lines = validate.study_offsets(main, study)
+        self.assertEqual(len(lines), 2)
+        self.assertIn("TA1 at 0.45 mm packs -0.025 against its value at 0.2 mm (3 and 2 seeds)", lines[0])
+        self.assertEqual(lines[1], "")
+
+    def test_nothing_without_the_size_or_a_finer_one(self):
+        main = {"ta1": {"cgp": runs(0.45, 0.40)}}
+        self.assertEqual(validate.study_offsets(main, {"ta1": {0.2: runs(0.2, 0.43)}}), [])
+        self.assertEqual(validate.study_offsets(main, {"ta1": {0.45: runs(0.45, 0.43)}}), [])
+        self.assertEqual(validate.study_offsets(main, {}), [])
 
 
 if __name__ == "__main__":

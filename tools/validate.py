@@ -615,7 +615,24 @@ def trend_section(main, ref):
             + table(["inequality"] + list(values), rows))
 
 
-def shell_section(main, svg_dir, svgs):
+def study_offsets(main, study):
+    """What the resolution study says of the shell-side beds' voxel size: for each study bed
+    also packed in the main part at a size the study has, with a finer size beside it, the
+    study's mean there minus its mean at its finest size."""
+    lines = []
+    for bed in [b for b in SHELL_BEDS if b in main and b in study]:
+        sizes = sorted(study[bed])
+        for h in sorted({r["res"] for results in main[bed].values() for r in results}):
+            if h in study[bed] and sizes[0] < h:
+                here, finest = bulk(study[bed][h])[0], bulk(study[bed][sizes[0]])[0]
+                lines.append(f"- resolution: in the resolution study below, {bed.upper()} at {h:g} mm packs "
+                             f"{here - finest:+.3f} against its value at {sizes[0]:g} mm "
+                             f"({len(study[bed][h])} and {len(study[bed][sizes[0]])} seeds); read the "
+                             f"bulk voidages above, all at {h:g} mm, with that offset in mind")
+    return lines + [""] if lines else []
+
+
+def shell_section(main, svg_dir, svgs, study=None):
     beds = [b for b in SHELL_BEDS if b in main]
     if not beds:
         return []
@@ -638,7 +655,7 @@ def shell_section(main, svg_dir, svgs):
              "only, data/reference/beds.md). Radial plots: distance from the outer wall over the "
              "whole radius; rings crossing a tube read high (tube voxels are never solid).", ""]
             + table(["bed", "mode", "voxel mm", "bulk voidage", "runs", "d_te mm", "d_te/d_pv", "d_te/d_ps"], rows)
-            + plots)
+            + study_offsets(main, study or {}) + plots)
 
 
 def study_section(study, svg_dir, svgs):
@@ -701,7 +718,7 @@ def write_report(index, work, output, invocation, packed, started):
     study = load_section(index["study"], work, "res", excluded)
     svg_dir = output.stem
     body = (summary_section(main, REFERENCE) + bed_sections(main, REFERENCE, svg_dir, svgs)
-            + trend_section(main, REFERENCE) + shell_section(main, svg_dir, svgs)
+            + trend_section(main, REFERENCE) + shell_section(main, svg_dir, svgs, study)
             + study_section(study, svg_dir, svgs))
     results = list({r["dir"]: r for sec in (main, study) for d in sec.values()
                     for rs in d.values() for r in rs}.values())
