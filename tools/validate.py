@@ -628,7 +628,8 @@ def study_offsets(main, study):
                 lines.append(f"- resolution: in the resolution study below, {bed.upper()} at {h:g} mm packs "
                              f"{here - finest:+.3f} against its value at {sizes[0]:g} mm "
                              f"({len(study[bed][h])} and {len(study[bed][sizes[0]])} seeds); read the "
-                             f"bulk voidages above, all at {h:g} mm, with that offset in mind")
+                             f"bulk voidages above at {h:g} mm with that offset in mind, and expect a "
+                             f"larger one for beds with fewer voxels per d_pv")
     return lines + [""] if lines else []
 
 
@@ -642,7 +643,8 @@ def shell_section(main, svg_dir, svgs, study=None):
         s = next(iter(by_mode.values()))[0]["summary"]
         dte, dps = s["dte_mm"], s["geometry"]["dps_mm"]
         for mode, results in by_mode.items():
-            rows.append([bed.upper(), mode, f"{results[0]['res']:g}", pm(*bulk(results)), len(results), fmt(dte, 1),
+            rows.append([bed.upper(), mode, f"{results[0]['res']:g}",
+                         f"{s['geometry']['dpv_mm'] / results[0]['res']:.1f}", pm(*bulk(results)), len(results), fmt(dte, 1),
                          fmt(s["dte_over_dpv"], 2), fmt(None if dte is None else dte / dps, 2)])
         name = f"{bed}-radial.svg"
         svgs[name] = radial_plot(bed, by_mode, mean_profile(next(iter(by_mode.values())))[0][-1], None)
@@ -654,7 +656,8 @@ def shell_section(main, svg_dir, svgs, study=None):
              "No measured values are held for these beds (the paper describes their profiles "
              "only, data/reference/beds.md). Radial plots: distance from the outer wall over the "
              "whole radius; rings crossing a tube read high (tube voxels are never solid).", ""]
-            + table(["bed", "mode", "voxel mm", "bulk voidage", "runs", "d_te mm", "d_te/d_pv", "d_te/d_ps"], rows)
+            + table(["bed", "mode", "voxel mm", "voxels per d_pv", "bulk voidage", "runs", "d_te mm", "d_te/d_pv",
+                     "d_te/d_ps"], rows)
             + study_offsets(main, study or {}) + plots)
 
 
