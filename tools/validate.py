@@ -633,7 +633,7 @@ def study_offsets(main, study):
     return lines + [""] if lines else []
 
 
-def shell_section(main, svg_dir, svgs, study=None):
+def shell_section(main, svg_dir, svgs, study):
     beds = [b for b in SHELL_BEDS if b in main]
     if not beds:
         return []
@@ -658,7 +658,7 @@ def shell_section(main, svg_dir, svgs, study=None):
              "whole radius; rings crossing a tube read high (tube voxels are never solid).", ""]
             + table(["bed", "mode", "voxel mm", "voxels per d_pv", "bulk voidage", "runs", "d_te mm", "d_te/d_pv",
                      "d_te/d_ps"], rows)
-            + study_offsets(main, study or {}) + plots)
+            + study_offsets(main, study) + plots)
 
 
 def study_section(study, svg_dir, svgs):

@@ -54,22 +54,29 @@ void walkTurn(TurnContext& ctx)
 bool slideTrial(TurnContext& ctx, uint32_t dir, int reach)
 {
     const int d[2] = {SIDE_X[dir], SIDE_Y[dir]};
-    // Axes of the steps taken, in order (at most 2 per sideways step).
-    thread_local std::vector<int> path;
-    path.clear();
-    for (int step = 0; step < reach; ++step) {
-        bool ok = true;
-        for (int axis = 0; axis < 2 && ok; ++axis) {
-            if (d[axis] == 0) continue;
-            ok = ctx.tryMove(axis, d[axis]);
-            if (ok) path.push_back(axis);
+    // The path is derived from two counts: each whole sideways step is an x move then a
+    // y move (either absent when that component is 0), and a blocked diagonal step may
+    // have made its x move only.
+    int steps = 0;
+    bool xOnly = false;
+    while (steps < reach) {
+        if (d[0] != 0 && !ctx.tryMove(0, d[0])) break;
+        if (d[1] != 0 && !ctx.tryMove(1, d[1])) {
+            xOnly = d[0] != 0;
+            break;
         }
-        if (!ok) break;
+        ++steps;
         if (ctx.tryMove(2, -1)) return true;
     }
-    for (auto it = path.rbegin(); it != path.rend(); ++it) {
-        [[maybe_unused]] const bool back = ctx.tryMove(*it, -d[*it]);
-        assert(back && "a slide undo step was blocked on the way it came");
+    auto back = [&](int axis) {
+        if (d[axis] == 0) return;
+        [[maybe_unused]] const bool ok = ctx.tryMove(axis, -d[axis]);
+        assert(ok && "a slide undo step was blocked on the way it came");
+    };
+    if (xOnly) back(0);
+    for (; steps > 0; --steps) {
+        back(1);
+        back(0);
     }
     return false;
 }

@@ -13,14 +13,6 @@ enum class PackMode { Walk, Cgp };
 /// @return "walk" or "cgp"
 const char* toString(PackMode mode);
 
-struct PackParams;
-
-/// Pellets fed per 100 time steps at voxel size @a h (mm): feedRate x h / feedRateVoxel,
-/// or feedRate when feedRateVoxel is 0. A pellet falls one voxel per step, so this keeps
-/// the pour the same in mm of fall per pellet at every voxel size (docs/engine.md); at
-/// h == feedRateVoxel it is feedRate exactly.
-double effectiveFeedRate(const PackParams& params, double h);
-
 struct PackParams {
     PackMode mode = PackMode::Cgp;      ///< motion model
     double reboundProbability = 0.4;    ///< p_r in [0, 1]: chance that a +z move component is carried out
@@ -43,5 +35,11 @@ struct PackParams {
     double walkRotationProbability = 0.5; ///< walk mode: chance per turn of a random rotation trial
     int64_t feedBlockLimit = 5000;      ///< steps a pellet may wait for a free entry position before the run stops
 };
+
+/// Pellets fed per 100 time steps at voxel size @a h (mm): feedRate x h / feedRateVoxel,
+/// or feedRate when feedRateVoxel is 0. A pellet falls one voxel per step, so this keeps
+/// the pour the same in mm of fall per pellet at every voxel size (docs/engine.md); at
+/// h == feedRateVoxel it is feedRate exactly.
+double effectiveFeedRate(const PackParams& params, double h);
 
 } // namespace vdbpack
