@@ -18,6 +18,8 @@ add_library(vdbpack STATIC
   io/PelletsCsv.cpp
   io/VdbFile.cpp
   io/PackOutput.cpp
+  io/SurfaceExport.cpp
+  io/MeshWrite.cpp
   packing/PackParams.cpp
   packing/Random.cpp
   packing/Occupancy.cpp

@@ -10,6 +10,7 @@ add_executable(vdbpack_tests
   io/BedFileTest.cpp
   io/VdbFileTest.cpp
   io/PelletsCsvTest.cpp
+  io/SurfaceExportTest.cpp
   packing/PackerTest.cpp
   packing/PhysicsTest.cpp
   packing/OccupancyTest.cpp

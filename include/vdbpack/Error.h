@@ -26,5 +26,7 @@ class IoError : public Error { using Error::Error; };
 class PackError : public Error { using Error::Error; };
 /// Analysis input that is not a bed, or analysis options that make no sense.
 class AnalysisError : public Error { using Error::Error; };
+/// Export options that make no sense for the bed (vdbpack export).
+class ExportError : public Error { using Error::Error; };
 
 } // namespace vdbpack

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -232,7 +234,17 @@ std::vector<std::string> writeAnalysis(const std::string& outDir, const VoidageR
     write("summary.json", summaryJson(r, options).dump(2) + "\n");
     if (options.report) {
         detail::writePictures(dir, r.images, written);
-        write("report.html", detail::analysisReportHtml(r));
+        // Surface meshes that `vdbpack export` wrote into the folder, in name order.
+        std::vector<std::string> meshes;
+        std::error_code ec;
+        for (const auto& e : fs::directory_iterator(dir, ec)) {
+            std::string ext = e.path().extension().string();
+            std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+            if (e.is_regular_file(ec) && (ext == ".stl" || ext == ".obj" || ext == ".ply"))
+                meshes.push_back(e.path().filename().string());
+        }
+        std::sort(meshes.begin(), meshes.end());
+        write("report.html", detail::analysisReportHtml(r, meshes));
     }
     return written;
 }

@@ -267,7 +267,7 @@ void geometryRows(std::ostringstream& o, const BedGeometry& g, const AnalysisPar
 
 } // namespace
 
-std::string analysisReportHtml(const VoidageResult& r)
+std::string analysisReportHtml(const VoidageResult& r, const std::vector<std::string>& meshFiles)
 {
     std::ostringstream o;
     const BedGeometry& g = r.geometry;
@@ -320,6 +320,12 @@ std::string analysisReportHtml(const VoidageResult& r)
     if (r.orientation.available) o << orientationPlot(r.orientation);
     if (r.contacts.available) o << contactPlot(r.contacts);
     pictures(o, r.images);
+    if (!meshFiles.empty()) {
+        o << "<h2>Surface meshes</h2>\n<p>Written by <code>vdbpack export</code> (docs/cli.md): open them in Blender, "
+             "ParaView or a CFD mesher.</p>\n<ul>\n";
+        for (const std::string& m : meshFiles) o << "<li><a href=\"" << htmlEscape(m) << "\">" << htmlEscape(m) << "</a></li>\n";
+        o << "</ul>\n";
+    }
     notes(o, r.notes);
     o << "</body>\n</html>\n";
     return o.str();

@@ -10,8 +10,9 @@
 
 namespace vdbpack::detail {
 
-/// @return report.html for one analysed bed
-std::string analysisReportHtml(const VoidageResult& result);
+/// @return report.html for one analysed bed; @a meshFiles (names relative to the report's
+///         folder: surface meshes written by `vdbpack export`) are linked in their own section
+std::string analysisReportHtml(const VoidageResult& result, const std::vector<std::string>& meshFiles = {});
 
 /// @return report.html for the aggregate of several runs; @a images are shown below the
 ///         plots (e.g. the first run's pictures)

@@ -588,3 +588,59 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadInput>& info) { return info.param.name; });
 
 } // namespace
+
+// ---------------------------------------------------------------------------------------
+// export
+
+TEST_F(CliTest, ExportWritesAClosedMeshOfAPackedBedThatTheReportLinks)
+{
+    const fs::path bed = mDir / "bed";
+    ASSERT_EQ(packDemo(bed).code, 0);
+    const Exit e = run({"export", bed.string(), "-o", (bed / "pellets.stl").string(), "--contacts", "bridges", "--report",
+                        (mDir / "export.json").string()});
+    ASSERT_EQ(e.code, 0) << e;
+    EXPECT_NE(e.out.find("closed and manifold"), std::string::npos) << e.out;
+    const json j = readJson(mDir / "export.json");
+    EXPECT_EQ(j.value("pellets", 0), 8);
+    EXPECT_TRUE(j.value("closed", false));
+    EXPECT_EQ(j.value("bridges", -1), j.value("contacts_pellet_pellet", 0) + j.value("contacts_pellet_container", 0));
+    EXPECT_GT(j.value("contacts_pellet_container", 0), 0) << "pellets lie on the base";
+    // The same pellets as the bed: eight 6 mm cylinders, within a percent (bridges add a little).
+    const double eight = 8 * PI / 4 * 6.0 * 6.0 * 6.0;
+    EXPECT_NEAR(j.value("mesh_volume_mm3", 0.0), eight, 0.01 * eight);
+    EXPECT_TRUE(fs::file_size(bed / "pellets.stl") > 84) << "a binary STL with triangles";
+
+    // The analysis finds the mesh in the bed's folder and links it.
+    const Exit a = run({"analyze", "-q", (bed / "bed.vdb").string()});
+    ASSERT_EQ(a.code, 0) << a;
+    EXPECT_NE(readText(bed / "report.html").find("href=\"pellets.stl\""), std::string::npos);
+}
+
+TEST_F(CliTest, ExportRefusesBadInputsWithoutWritingAnything)
+{
+    const fs::path bed = mDir / "bed";
+    ASSERT_EQ(packDemo(bed).code, 0);
+    const fs::path empty = mDir / "empty";
+    fs::create_directories(empty);
+    Exit e = run({"export", empty.string(), "-o", (mDir / "x.stl").string()});
+    EXPECT_EQ(e.code, 1) << e;
+    EXPECT_NE(e.err.find("no pellets.csv"), std::string::npos) << e.err;
+
+    e = run({"export", bed.string(), "-o", (mDir / "missing" / "x.stl").string()});
+    EXPECT_EQ(e.code, 1) << e;
+    EXPECT_NE(e.err.find("does not exist"), std::string::npos) << e.err;
+
+    e = run({"export", bed.string(), "-o", (mDir / "x.stl").string(), "--voxel-size", "1.5"});
+    EXPECT_EQ(e.code, 1) << e;
+    EXPECT_NE(e.err.find("too coarse"), std::string::npos) << e.err;
+
+    e = run({"export", bed.string(), "-o", (mDir / "x.ply").string(), "--what", "fluid", "--voxel-size", "0.5"});
+    EXPECT_EQ(e.code, 1) << e;
+    EXPECT_NE(e.err.find("PLY has no named parts"), std::string::npos) << e.err;
+
+    e = run({"export", bed.string(), "-o", (mDir / "x.stl").string(), "--contacts", "glue"});
+    EXPECT_EQ(e.code, 2) << e;
+    EXPECT_FALSE(fs::exists(mDir / "x.stl"));
+    EXPECT_FALSE(fs::exists(mDir / "x.ply"));
+    EXPECT_TRUE(temporaryFiles(mDir).empty());
+}

@@ -25,7 +25,9 @@ enum ExitCode : int {
 Runner addVoxelizeCommand(CLI::App& app);
 Runner addInfoCommand(CLI::App& app);
 Runner addPackCommand(CLI::App& app);
-Runner addAnalyzeCommand(CLI::App& app); Runner addAggregateCommand(CLI::App& app);
+Runner addAnalyzeCommand(CLI::App& app);
+Runner addAggregateCommand(CLI::App& app);
+Runner addExportCommand(CLI::App& app);
 
 /// The whole command line as one string, for the reproducibility record.
 std::string commandLine();

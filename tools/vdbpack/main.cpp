@@ -21,7 +21,9 @@ int main(int argc, char** argv)
     add(cli::addVoxelizeCommand(app));
     add(cli::addInfoCommand(app));
     add(cli::addPackCommand(app));
-    add(cli::addAnalyzeCommand(app)); add(cli::addAggregateCommand(app));
+    add(cli::addAnalyzeCommand(app));
+    add(cli::addAggregateCommand(app));
+    add(cli::addExportCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
