@@ -473,6 +473,9 @@ PartMesh exportSurface(const Bed& bed, const std::vector<PelletRecord>& pellets,
         std::vector<std::vector<std::pair<size_t, Vec3d>>> hits(posed.size());
         tbb::parallel_for(size_t(0), posed.size(), [&](size_t n) {
             for (size_t part = 0; part < box.partCount(); ++part) {
+                // A fluid region that starts below the base (an empty entry section) has no
+                // base: a bridge to it would hang as a stub in the entry section.
+                if (part == 1 && opt.what == ExportWhat::Fluid && opt.z0 < 0) continue;
                 Vec3d where;
                 auto wall = [&](const Coord& c) { return box.part(part, Vec3d(c.x() * h, c.y() * h, c.z() * h)); };
                 if (findContact(*posed[n].ls, h, tol, wall, where)) hits[n].push_back({part, where});
@@ -612,6 +615,38 @@ PartMesh exportSurface(const Bed& bed, const std::vector<PelletRecord>& pellets,
     stage("mesh");
     mesh.points.reserve(soup.points.size());
     for (const Vec3s& p : soup.points) mesh.points.emplace_back(p.x(), p.y(), p.z());
+    // Vertices at one position (volumeToMesh's seams, and vertices that the projection
+    // brought together at a sharp edge) are merged, as every STL reader does, and the
+    // triangles that this leaves with a vertex twice are dropped, so that the check below
+    // sees the surface that a reader will.
+    {
+        std::vector<uint32_t> order(mesh.points.size());
+        for (uint32_t v = 0; v < order.size(); ++v) order[v] = v;
+        auto less = [&](uint32_t a, uint32_t b) {
+            const Vec3d &p = mesh.points[a], &q = mesh.points[b];
+            return p.x() < q.x() || (p.x() == q.x() && (p.y() < q.y() || (p.y() == q.y() && (p.z() < q.z() || (p.z() == q.z() && a < b)))));
+        };
+        std::sort(order.begin(), order.end(), less);
+        std::vector<uint32_t> to(mesh.points.size());
+        std::vector<Vec3d> kept;
+        for (size_t n = 0; n < order.size(); ++n) {
+            if (n == 0 || mesh.points[order[n]] != mesh.points[order[n - 1]]) kept.push_back(mesh.points[order[n]]);
+            to[order[n]] = uint32_t(kept.size() - 1);
+        }
+        size_t dropped = 0;
+        for (PartMesh::Part& part : mesh.parts) {
+            std::vector<std::array<uint32_t, 3>> tris;
+            tris.reserve(part.triangles.size());
+            for (const auto& t : part.triangles) {
+                const std::array<uint32_t, 3> w{to[t[0]], to[t[1]], to[t[2]]};
+                if (w[0] == w[1] || w[1] == w[2] || w[0] == w[2]) ++dropped;
+                else tris.push_back(w);
+            }
+            part.triangles.swap(tris);
+        }
+        mesh.points.swap(kept);
+        report.weldedTriangles = dropped;
+    }
     // Outward triangles: flip all when the surface came out inside-out.
     double vol = 0;
     for (const PartMesh::Part& p : mesh.parts) vol += signedVolume(mesh.points, p.triangles);

@@ -153,6 +153,9 @@ TEST(SurfaceExport, FluidRegionHasItsPartsAndTheVolumeLeftByThePellets)
     opt.z1 = 12.0;
     ExportReport rep;
     const PartMesh mesh = exportSurface(bed, sphereTriangle(), opt, rep);
+    // Below z = 0 the region has an entry section instead of the base: no bridges to the base.
+    EXPECT_EQ(rep.pelletWallContacts, 0);
+    EXPECT_EQ(rep.bridges, 3);
     std::vector<std::string> names;
     for (const PartMesh::Part& p : mesh.parts) names.push_back(p.name);
     EXPECT_EQ(names, (std::vector<std::string>{"inlet", "outlet", "wall", "pellets"}));

@@ -121,6 +121,7 @@ int run(ExportCliOptions o)
     nlohmann::json parts = nlohmann::json::object();
     for (const PartMesh::Part& p : mesh.parts) parts[p.name] = p.triangles.size();
     j["parts"] = parts;
+    j["degenerate_triangles_dropped"] = rep.weldedTriangles;
     j["closed"] = check.closed();
     j["boundary_edges"] = check.boundaryEdges;
     j["non_manifold_edges"] = check.nonManifoldEdges;

@@ -89,6 +89,7 @@ struct ExportReport {
     double z0 = 0, z1 = 0;              ///< fluid only: the planes used (mm)
     double meshVolume = 0;              ///< mm^3: the signed volume of the mesh written
     size_t triangles = 0;
+    size_t weldedTriangles = 0;         ///< triangles dropped because two of their vertices had one position
     std::vector<std::string> notes;     ///< warnings worth a line each
     std::vector<std::pair<std::string, double>> stageSeconds; ///< wall time of each stage, in order
 };
