@@ -609,6 +609,9 @@ TEST_F(CliTest, ExportWritesAClosedMeshOfAPackedBedThatTheReportLinks)
     const double eight = 8 * PI / 4 * 6.0 * 6.0 * 6.0;
     EXPECT_NEAR(j.value("mesh_volume_mm3", 0.0), eight, 0.01 * eight);
     EXPECT_TRUE(fs::file_size(bed / "pellets.stl") > 84) << "a binary STL with triangles";
+    // The mesh does not depend on the thread count.
+    ASSERT_EQ(run({"export", "-q", bed.string(), "-o", (mDir / "one.stl").string(), "--contacts", "bridges", "-j", "1"}).code, 0);
+    EXPECT_EQ(readText(mDir / "one.stl"), readText(bed / "pellets.stl")) << "1 thread against all cores";
 
     // The analysis finds the mesh in the bed's folder and links it.
     const Exit a = run({"analyze", "-q", (bed / "bed.vdb").string()});
