@@ -108,8 +108,8 @@ Soup bodySurface(const Shape& shape, double h)
     Soup soup;
     openvdb::tools::volumeToMesh(*g, soup.points, soup.triangles, soup.quads, 0.0, 0.0);
     // volumeToMesh puts each vertex at the mean of its cell's edge crossings, which lies
-    // inside a convex surface (about 0.4 % of a sphere's volume at 40 voxels across): move
-    // every vertex onto the true surface, by bisection along the field's gradient.
+    // inside a convex surface (this soup held 0.38 % less than a sphere 40 voxels across):
+    // move every vertex onto the true surface, by bisection along the field's gradient.
     openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> field(*g);
     tbb::parallel_for(size_t(0), soup.points.size(), [&](size_t v) {
         const Vec3d p(soup.points[v].x(), soup.points[v].y(), soup.points[v].z());
@@ -132,8 +132,8 @@ Soup bodySurface(const Shape& shape, double h)
 
 /// Move the vertices of a mesh of @a grid's zero level onto that level (two Newton steps
 /// along the gradient, at most half a voxel), sampled triquadratically: volumeToMesh puts
-/// its vertices on the trilinear level, which lies inside a convex surface by about
-/// h^2 / (4 R) (0.4 % of a sphere's volume at 40 voxels across).
+/// its vertices on the trilinear level, which lies inside a convex surface (a sphere 40
+/// voxels across: -0.50 % of its volume without this step, -0.35 % with it).
 void projectOntoLevel(const FloatGrid& grid, double h, std::vector<Vec3s>& points)
 {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size()), [&](const tbb::blocked_range<size_t>& r) {
@@ -476,6 +476,9 @@ PartMesh exportSurface(const Bed& bed, const std::vector<PelletRecord>& pellets,
                 // A fluid region that starts below the base (an empty entry section) has no
                 // base: a bridge to it would hang as a stub in the entry section.
                 if (part == 1 && opt.what == ExportWhat::Fluid && opt.z0 < 0) continue;
+                // Distances to a part change by at most the distance moved: a pellet whose
+                // centre lies farther than its bounding radius and the tolerance cannot touch it.
+                if (box.part(part, posed[n].rec->pose.com) > posed[n].radius + tol) continue;
                 Vec3d where;
                 auto wall = [&](const Coord& c) { return box.part(part, Vec3d(c.x() * h, c.y() * h, c.z() * h)); };
                 if (findContact(*posed[n].ls, h, tol, wall, where)) hits[n].push_back({part, where});

@@ -138,8 +138,7 @@ TEST(SurfaceExport, ShrinkAndGapsRemoveSolidAndSeparateThePellets)
     EXPECT_LT(rep.solidVolumeTreated, rep.solidVolumeUntreated);
     EXPECT_GT(rep.solidVolumeTreated, 0.97 * rep.solidVolumeUntreated) << "gaps take a small cap, not a shell";
     EXPECT_TRUE(checkMesh(mesh).closed());
-    // Separated: the pellets' surface is now three closed pieces, each of one sphere's volume
-    // less its caps, and the solid's volume does not count an overlap any more.
+    // The mesh holds the treated solid's volume.
     EXPECT_NEAR(checkMesh(mesh).volume, rep.solidVolumeTreated, 0.01 * rep.solidVolumeTreated);
 }
 

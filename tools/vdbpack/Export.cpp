@@ -69,12 +69,12 @@ int run(ExportCliOptions o)
     locateInputs(o, bedFile, posesFile);
     const Bed bed = loadBedFile(bedFile);
     const PoseTable table = readPoseTable(posesFile);
-    std::vector<PelletRecord> pellets = table.pellets;
+    // Rows without a kind are of the bed's only kind (exportSurface()); with several kinds
+    // the table must name them.
+    const std::vector<PelletRecord>& pellets = table.pellets;
     if (!table.hasKind && bed.population.kinds.size() > 1)
         throw ExportError(posesFile + ": the bed file " + bedFile + " has " + std::to_string(bed.population.kinds.size()) +
                           " pellet kinds, so every row needs a kind column");
-    for (PelletRecord& r : pellets)
-        if (r.kind.empty()) r.kind = bed.population.kinds.front().name;
 
     o.opt.what = o.what == "fluid" ? ExportWhat::Fluid : ExportWhat::Pellets;
     o.opt.contacts = o.contacts == "bridges" ? ContactTreatment::Bridges
