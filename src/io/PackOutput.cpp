@@ -9,12 +9,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <system_error>
+#include <sys/resource.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -42,6 +44,26 @@ const char* statusName(PelletStatus s)
 }
 
 } // namespace
+
+long processPeakMemoryKb()
+{
+    struct rusage ru {};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss;
+}
+
+void recordProcessPeakMemory(const std::string& outDir)
+{
+    const std::string path = (fs::path(outDir) / "run.json").string();
+    std::ifstream in(path);
+    if (!in) throw IoError("cannot read '" + path + "' to record the peak memory: " + std::strerror(errno));
+    nlohmann::json run = nlohmann::json::parse(in, nullptr, false);
+    if (run.is_discarded() || !run.is_object())
+        throw IoError("'" + path + "' is not a run.json object; cannot record the peak memory");
+    const double peakMb = double(processPeakMemoryKb()) / 1024.0;
+    run["peak_memory_mb"] = std::max(peakMb, run.value("peak_memory_mb", 0.0));
+    writeFileAtomic(path, run.dump(2) + "\n");
+}
 
 void checkOutputDirectory(const std::string& outDir)
 {
@@ -85,8 +107,13 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     j["wall_seconds"] = res.wallSeconds;
     j["cpu_seconds"] = info.cpuSeconds;
     j["steps_per_second"] = res.wallSeconds > 0 ? double(res.steps) / res.wallSeconds : 0.0;
-    j["peak_memory_mb"] = double(info.peakMemoryKb) / 1024.0;
+    // The packing's own peak, and the process's peak so far (writePackOutput() samples it
+    // after building the grids; recordProcessPeakMemory() after the analysis).
+    j["packing_peak_memory_mb"] = double(info.peakMemoryKb) / 1024.0;
+    j["peak_memory_mb"] = double(std::max(info.peakMemoryKb, processPeakMemoryKb())) / 1024.0;
     j["occupancy_memory_mb"] = double(res.occupancyBytes) / (1024.0 * 1024.0);
+    j["occupancy_top_mm"] = res.occupancyTopMm;
+    j["step_replays"] = res.stepReplays;
     return j;
 }
 

@@ -1,8 +1,10 @@
 /// @file packing/Commit.cpp
-/// @brief Commits of one step, in pellet-id order.
+/// @brief Commits of one step: decided in pellet-id order, written in parallel.
 #include "packing/Commit.h"
 
 #include "packing/Probe.h"
+
+#include <tbb/parallel_for.h>
 
 #include <utility>
 
@@ -11,7 +13,11 @@ namespace vdbpack::detail {
 void commitTurns(Occupancy& occ, std::vector<PelletState>& pellets, std::vector<Proposal>& proposals,
                  const std::vector<size_t>& mobile, CommitCounts& counts)
 {
-    std::vector<std::pair<Box, size_t>> moved; // pellets committed in this step, with their new boxes
+    // 1. Decide, in id order. Whether a proposal stands depends only on the proposals
+    //    accepted before it (their new solids), never on the occupancy, so every decision
+    //    is made before anything is written.
+    std::vector<std::pair<Box, size_t>> moved; // proposals accepted in this step, with their new boxes
+    auto newSolid = [&](size_t idx) -> const VoxelSet& { return proposals[idx].rotated ? proposals[idx].solid : pellets[idx].solid; };
     for (size_t idx : mobile) {
         PelletState& st = pellets[idx];
         Proposal& p = proposals[idx];
@@ -25,13 +31,13 @@ void commitTurns(Occupancy& occ, std::vector<PelletState>& pellets, std::vector<
             st.still = 0;
         }
         if (!p.rotated && sameIjk(p.anchor, st.anchor)) continue;
-        const VoxelSet& next = p.rotated ? p.solid : st.solid;
+        const VoxelSet& next = newSolid(idx);
         const Box box = boxOf(next, p.anchor);
         bool conflict = false;
         for (const auto& [b, other] : moved) {
             if (!b.touches(box)) continue;
-            const PelletState& q = pellets[other];
-            if (next.overlapCount(q.solid, p.anchor.i - q.anchor.i, p.anchor.j - q.anchor.j, p.anchor.k - q.anchor.k) != 0) {
+            const Ijk& qa = proposals[other].anchor;
+            if (next.overlapCount(newSolid(other), p.anchor.i - qa.i, p.anchor.j - qa.j, p.anchor.k - qa.k) != 0) {
                 conflict = true;
                 break;
             }
@@ -40,14 +46,27 @@ void commitTurns(Occupancy& occ, std::vector<PelletState>& pellets, std::vector<
             ++counts.conflicts;
             continue;
         }
-        moveSet(occ, st.solid, st.anchor, next, p.anchor);
-        st.anchor = p.anchor;
-        if (p.rotated) {
-            std::swap(st.solid, p.solid);
-            st.rotation = p.rotation;
-        }
         moved.push_back({box, idx});
     }
+
+    // 2. Write, in parallel. The voxels the accepted moves clear and set are all
+    //    different: a move's new voxels were free at the start of the step (so they are no
+    //    other pellet's old voxels) and overlap no other accepted move's new voxels (1.).
+    //    Only 64-voxel words are shared, and they are updated atomically, so the grid ends
+    //    the same whatever the order (docs/engine.md, "One step").
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, moved.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
+        for (size_t m = r.begin(); m != r.end(); ++m) {
+            const size_t idx = moved[m].second;
+            PelletState& st = pellets[idx];
+            Proposal& p = proposals[idx];
+            moveSet(occ, st.solid, st.anchor, newSolid(idx), p.anchor, WriteMode::Shared);
+            st.anchor = p.anchor;
+            if (p.rotated) {
+                std::swap(st.solid, p.solid);
+                st.rotation = p.rotation;
+            }
+        }
+    });
 }
 
 } // namespace vdbpack::detail

@@ -9,12 +9,17 @@
 /// Empty space above the bed costs nothing (chunks are allocated lazily), like a sparse
 /// grid; the container and the output stay OpenVDB grids.
 ///
-/// Everything outside the domain box counts as occupied (an impenetrable lid and walls).
+/// Everything outside the domain box counts as occupied (an impenetrable lid and walls),
+/// and so does everything above the ready top (readyTop()): the engine writes the
+/// container into the grid only up to a height no pellet can reach in the next step and
+/// raises it as the bed grows, so the empty part of a tall column costs nothing.
 /// Reads are thread-safe; writes must not run concurrently with anything.
 #pragma once
 
 #include <vdbpack/Types.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -39,6 +44,15 @@ public:
     int32_t nj() const { return mNj; }
     int32_t k0() const { return mK0; }
     int32_t k1() const { return mK1; }
+    /// @return the highest voxel index below which the grid holds everything (k1() unless
+    ///         lowered); reads above it answer "occupied", like the lid
+    int32_t readyTop() const { return mReadyK1; }
+    /// Set the ready top (clamped to [k0() - 1, k1()]).
+    void setReadyTop(int32_t k) { mReadyK1 = std::clamp(k, mK0 - 1, mK1); }
+    /// @return true when a read since clearReadAboveReady() reached above a ready top
+    ///         that lies below k1(): its answer "occupied" may differ from the full grid's
+    bool readAboveReady() const { return mReadAboveReady.load(std::memory_order_relaxed); }
+    void clearReadAboveReady() { mReadAboveReady.store(false, std::memory_order_relaxed); }
 
     /// @return true when column (i, j) lies in the domain
     bool inColumns(int32_t i, int32_t j) const
@@ -73,6 +87,16 @@ public:
         writeSlow(i, j, z0, z1, value);
     }
 
+    /// write() that may run at the same time as other writeShared() calls, provided no
+    /// two of them touch the same voxel: each 64-voxel word is updated atomically. Every
+    /// chunk the range touches must be allocated (allocateThrough()); outside the domain
+    /// nothing is written, as with write().
+    /// @throws Error when a chunk is not allocated
+    void writeShared(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value);
+
+    /// Allocate the chunks holding voxels up to @a k (so that writeShared() can write there).
+    void allocateThrough(int32_t k);
+
     /// @return bytes allocated for chunks
     size_t memoryBytes() const;
 
@@ -85,13 +109,25 @@ private:
     size_t columnIndex(int32_t i, int32_t j) const { return size_t(i - mI0) * size_t(mNj) + size_t(j - mJ0); }
 
     int32_t mI0, mJ0, mNi, mNj, mK0, mK1;
+    int32_t mReadyK1; ///< reads above it are occupied (readyTop())
+    mutable std::atomic<bool> mReadAboveReady{false};
+
+    /// A read reached above the ready top: remember it when the domain goes higher.
+    void noteAboveReady() const
+    {
+        if (mReadyK1 < mK1) mReadAboveReady.store(true, std::memory_order_relaxed);
+    }
     std::vector<std::unique_ptr<uint64_t[]>> mChunks; ///< chunk c: bits k0 + 64 c .. + 63 of every column
 };
 
 inline bool Occupancy::any(int32_t i, int32_t j, int32_t z0, int32_t z1) const
 {
     if (z0 > z1) return false;
-    if (!inColumns(i, j) || z0 < mK0 || z1 > mK1) return true;
+    if (!inColumns(i, j) || z0 < mK0) return true;
+    if (z1 > mReadyK1) {
+        noteAboveReady();
+        return true;
+    }
     const size_t col = columnIndex(i, j);
     const int32_t a = z0 - mK0, b = z1 - mK0;
     for (int32_t c = a >> 6; c <= (b >> 6); ++c) {
@@ -117,7 +153,7 @@ bool Occupancy::forEachSet(int32_t i, int32_t j, int32_t z0, int32_t z1, F&& f) 
     for (int32_t k = z0; k <= std::min(z1, mK0 - 1); ++k)
         if (!f(k)) return false;
     const size_t col = columnIndex(i, j);
-    const int32_t a = std::max(z0, mK0) - mK0, b = std::min(z1, mK1) - mK0;
+    const int32_t a = std::max(z0, mK0) - mK0, b = std::min(z1, mReadyK1) - mK0;
     for (int32_t c = a >> 6; a <= b && c <= (b >> 6); ++c) {
         const uint64_t* w = chunk(c);
         if (!w) continue;
@@ -130,7 +166,8 @@ bool Occupancy::forEachSet(int32_t i, int32_t j, int32_t z0, int32_t z1, F&& f) 
             bits &= bits - 1;
         }
     }
-    for (int32_t k = std::max(z0, mK1 + 1); k <= z1; ++k)
+    if (z1 > mReadyK1) noteAboveReady();
+    for (int32_t k = std::max(z0, mReadyK1 + 1); k <= z1; ++k)
         if (!f(k)) return false;
     return true;
 }

@@ -59,15 +59,27 @@ public:
           mFeeder(bed, mOcc, mD)
     {
         if (bed.population.kinds.empty()) throw PackError("bed has no pellet kinds to feed");
-        rasteriseContainer();
+        mReach = opt.readyMarginVoxels > 0 ? opt.readyMarginVoxels : readyMargin();
+        mRaise = opt.readyMarginVoxels > 0 ? opt.readyMarginVoxels : 64;
+        mOcc.setReadyTop(mOcc.k0() - 1);
+        ensureReady(mOcc.k0());
     }
 
     PackResult run();
 
 private:
-    void rasteriseContainer();
+    /// Voxels above the highest pellet voxel that the container is written to: about
+    /// twice what a pellet can rise in one turn.
+    int32_t readyMargin() const;
+    /// Write the container into the grid up to at least voxel @a k (docs/engine.md,
+    /// "Why a bit grid"): nothing above the ready top is read before it is written.
+    void ensureReady(int32_t k);
     /// Add a pellet with solid @a s (relative) at @a at, if the place is free.
     bool place(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk& at);
+    /// Keep and put back what of the mobile pellets' proposals a turn reads and changes
+    /// (the remembered blockers and the rotation counts), to play a step's turns again.
+    void saveBlockers();
+    void restoreBlockers();
     void placeStartPellets();
     void playTurns(int64_t step);
     void settle();
@@ -90,22 +102,47 @@ private:
     std::vector<Proposal> mProposals; ///< one per pellet, reused
     std::vector<size_t> mMobile;      ///< indices of pellets that take turns this step
     detail::CommitCounts mCounts;
+    int32_t mReach = 0;               ///< readyMargin()
+    int32_t mRaise = 64;              ///< least rise of the ready top (a chunk of the grid)
+    std::vector<detail::Proposal> mSaved; ///< saveBlockers(): the remembered blockers and counts, one per mobile pellet
+    int64_t mReplays = 0;             ///< steps whose turns were played again (run())
     double mBedTop = 0;
     int32_t mSurfaceK = INT32_MIN;    ///< highest voxel of a pellet that has touched something
     PackResult mResult;
 };
 
-void Engine::rasteriseContainer()
+int32_t Engine::readyMargin() const
 {
+    // A pellet's highest voxel rises in one turn by about its taps' lift, a hop of a step
+    // and the sweep of a few rotations; the margin takes that twice. It only has to be
+    // right most of the time: a turn that reads above the ready top is played again
+    // (run()), so the bed never depends on it.
+    const double rise = mParams.cgp.tapAmplitude + stepFall(mParams, mH) + 4 * mParams.rotationCap;
+    return int32_t(std::ceil(2 * rise / mH)) + 1;
+}
+
+void Engine::ensureReady(int32_t k)
+{
+    const int32_t top = mOcc.readyTop();
+    if (k <= top || top >= mOcc.k1()) return;
+    // Raise the ready top by at least a chunk of the grid, so that it moves a few times per bed.
+    const int32_t to = std::min(mOcc.k1(), std::max(k, top + mRaise));
+    // Every line is sampled from the domain's base, as the full column would be, so
+    // that each voxel gets the very sample it always had; only the new part is written.
     std::vector<Span> runs;
-    const int n = mOcc.k1() - mOcc.k0() + 1;
+    const int n = to - mOcc.k0() + 1;
     for (int32_t i = mOcc.i0(); i < mOcc.i0() + mOcc.ni(); ++i) {
         for (int32_t j = mOcc.j0(); j < mOcc.j0() + mOcc.nj(); ++j) {
             runs.clear();
             mBed.container->obstacleRuns(voxelCentre(i, mH), voxelCentre(j, mH), voxelCentre(mOcc.k0(), mH), mH, n, runs);
-            for (const Span& s : runs) mOcc.set(i, j, s.z0 + mOcc.k0(), s.z1 + mOcc.k0());
+            for (const Span& s : runs) {
+                const int32_t z0 = std::max(s.z0 + mOcc.k0(), top + 1), z1 = s.z1 + mOcc.k0();
+                if (z0 <= z1) mOcc.set(i, j, z0, z1);
+            }
         }
     }
+    mOcc.allocateThrough(to); // commits write in parallel up to the ready top
+    mOcc.setReadyTop(to);
 }
 
 void Engine::playTurns(int64_t step)
@@ -184,8 +221,36 @@ void Engine::lock()
     for (size_t idx : lock) mPellets[idx].status = PelletStatus::Locked;
 }
 
+void Engine::saveBlockers()
+{
+    mSaved.resize(mMobile.size());
+    for (size_t m = 0; m < mMobile.size(); ++m) {
+        const detail::Proposal& p = mProposals[mMobile[m]];
+        detail::Proposal& q = mSaved[m];
+        q.blockers = p.blockers;
+        q.blockerCount = p.blockerCount;
+        q.blockerNext = p.blockerNext;
+        q.rotationsTried = p.rotationsTried;
+        q.rotationsDone = p.rotationsDone;
+    }
+}
+
+void Engine::restoreBlockers()
+{
+    for (size_t m = 0; m < mMobile.size(); ++m) {
+        detail::Proposal& p = mProposals[mMobile[m]];
+        const detail::Proposal& q = mSaved[m];
+        p.blockers = q.blockers;
+        p.blockerCount = q.blockerCount;
+        p.blockerNext = q.blockerNext;
+        p.rotationsTried = q.rotationsTried;
+        p.rotationsDone = q.rotationsDone;
+    }
+}
+
 bool Engine::place(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk& at)
 {
+    ensureReady(at.k + s.kMax() + mReach);
     const bool free = detail::probeDifference(mOcc, s, at, nullptr, at, nullptr, at, [](int32_t, int32_t, int32_t) { return false; });
     if (!free) return false;
     PelletState st;
@@ -283,8 +348,23 @@ PackResult Engine::run()
         mMobile.clear();
         for (size_t n = 0; n < mPellets.size(); ++n)
             if (mPellets[n].status != PelletStatus::Locked) mMobile.push_back(n);
-        arena.execute([&] { playTurns(step); });
-        detail::commitTurns(mOcc, mPellets, mProposals, mMobile, mCounts);
+        // Every pellet that has touched something lies below mSurfaceK, falling pellets
+        // below their entry place (ensured in place()).
+        ensureReady(std::max(mSurfaceK, mOcc.k0()) + mReach);
+        // A turn that read above the ready top got "occupied" where the full grid may be
+        // free: the step's turns are played again against a higher ready top, from the
+        // same state (the proposals' remembered blockers restored), so the bed is the one
+        // the whole column gives.
+        saveBlockers();
+        for (;;) {
+            mOcc.clearReadAboveReady();
+            arena.execute([&] { playTurns(step); });
+            if (!mOcc.readAboveReady()) break;
+            ++mReplays;
+            restoreBlockers();
+            ensureReady(mOcc.readyTop() + mRaise);
+        }
+        arena.execute([&] { detail::commitTurns(mOcc, mPellets, mProposals, mMobile, mCounts); });
         settle();
         lock();
         mFeeder.feed(step, mPellets, mSurfaceK, placeFn);
@@ -315,6 +395,8 @@ void Engine::assemble(int64_t step, StopReason stopped, double seconds)
     res.rotationsDone = mCounts.rotationsDone;
     res.commitConflicts = mCounts.conflicts;
     res.topUps = mFeeder.topUps();
+    res.stepReplays = mReplays;
+    res.occupancyTopMm = int(std::ceil((mOcc.readyTop() + 1) * mH));
     if (mBed.population.fillHeight > 0) res.fillLevel = mFeeder.measureFillLevel(mPellets);
     res.occupancyBytes = mOcc.memoryBytes();
     for (const PelletState& st : mPellets) {

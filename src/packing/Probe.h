@@ -98,11 +98,44 @@ bool probeDifference(const Occupancy& occ, const VoxelSet& A, const Ijk& a, cons
     return true;
 }
 
-/// Move a body in the occupancy from (A placed at a) to (B placed at b), writing only
-/// the voxels that change.
-inline void moveSet(Occupancy& occ, const VoxelSet& A, const Ijk& a, const VoxelSet& B, const Ijk& b)
+/// probeDifference() of a unit move along z: (A placed at a + sign z) minus (A placed at
+/// a) is one voxel per run, below each run (sign -1) or above it (+1), unless a
+/// neighbouring run of the column holds it, so it is visited without computing
+/// differences, in the same order and with the same calls of f.
+template <typename F>
+bool probeVerticalMove(const Occupancy& occ, const VoxelSet& A, const Ijk& a, int sign, const VoxelSet* self,
+                       const Ijk& s, F&& f)
 {
-    auto update = [&occ](const VoxelSet& X, const Ijk& x, const VoxelSet& Y, const Ijk& y, bool value) {
+    for (int32_t ca = 0; ca < A.ni(); ++ca) {
+        const int32_t wi = A.i0() + ca + a.i;
+        for (int32_t cb = 0; cb < A.nj(); ++cb) {
+            const Span* r = A.columnBegin(ca, cb);
+            const Span* rEnd = A.columnEnd(ca, cb);
+            if (r == rEnd) continue;
+            const int32_t wj = A.j0() + cb + a.j;
+            for (const Span* r0 = r; r != rEnd; ++r) {
+                if (sign < 0 ? (r != r0 && (r - 1)->z1 == r->z0 - 1) : (r + 1 != rEnd && (r + 1)->z0 == r->z1 + 1))
+                    continue; // touching runs: the voxel is the set's own
+                const int32_t k = (sign < 0 ? r->z0 - 1 : r->z1 + 1) + a.k;
+                if (!occ.any(wi, wj, k, k)) continue;
+                if (self && setContains(*self, s, wi, wj, k)) continue;
+                if (!f(wi, wj, k)) return false;
+            }
+        }
+    }
+    return true;
+}
+
+/// How moveSet() writes: alone, or at the same time as other moves of disjoint voxels.
+enum class WriteMode { Exclusive, Shared };
+
+/// Move a body in the occupancy from (A placed at a) to (B placed at b), writing only
+/// the voxels that change. WriteMode::Shared updates each word atomically, for moves run
+/// in parallel that clear and set disjoint voxels (Occupancy::writeShared()).
+inline void moveSet(Occupancy& occ, const VoxelSet& A, const Ijk& a, const VoxelSet& B, const Ijk& b,
+                    WriteMode mode = WriteMode::Exclusive)
+{
+    auto update = [&occ, mode](const VoxelSet& X, const Ijk& x, const VoxelSet& Y, const Ijk& y, bool value) {
         for (int32_t ca = 0; ca < X.ni(); ++ca) {
             const int32_t wi = X.i0() + ca + x.i;
             for (int32_t cb = 0; cb < X.nj(); ++cb) {
@@ -113,8 +146,8 @@ inline void moveSet(Occupancy& occ, const VoxelSet& A, const Ijk& a, const Voxel
                 const Span *ry, *ryEnd;
                 columnRuns(Y, y, wi, wj, ry, ryEnd);
                 forEachRunDifference(rx, rxEnd, x.k, ry, ryEnd, y.k, [&](int32_t z0, int32_t z1) {
-                    if (value) occ.set(wi, wj, z0, z1);
-                    else occ.clear(wi, wj, z0, z1);
+                    if (mode == WriteMode::Shared) occ.writeShared(wi, wj, z0, z1, value);
+                    else occ.write(wi, wj, z0, z1, value);
                     return true;
                 });
             }

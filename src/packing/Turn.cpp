@@ -40,13 +40,15 @@ bool EngineTurn::tryMove(int axis, int sign, std::vector<Contact>* contacts)
     Ijk first{};
     Vec3d normal = Vec3d::Zero();
     normal[axis] = -double(sign);
-    probeDifference(mOcc, cur, to, &cur, mP.anchor, selfOrNull(), mSt.anchor, [&](int32_t i, int32_t j, int32_t k) {
+    auto hit = [&](int32_t i, int32_t j, int32_t k) {
         if (!blocked) first = Ijk{i, j, k};
         blocked = true;
         if (!contacts) return false;
         contacts->push_back({Vec3d(i - mP.anchor.i, j - mP.anchor.j, k - mP.anchor.k), normal});
         return true;
-    });
+    };
+    if (axis == 2) probeVerticalMove(mOcc, cur, mP.anchor, sign, selfOrNull(), mSt.anchor, hit);
+    else probeDifference(mOcc, cur, to, &cur, mP.anchor, selfOrNull(), mSt.anchor, hit);
     if (!blocked) mP.anchor = to;
     else noteBlocker(first);
     return !blocked;
@@ -109,11 +111,10 @@ void EngineTurn::contactsBelow(std::vector<Contact>& out)
     const Ijk a = mP.anchor;
     const VoxelSet& cur = current();
     const Vec3d up(0, 0, 1);
-    probeDifference(mOcc, cur, offsetIjk(a, 2, -1), &cur, a, selfOrNull(), mSt.anchor,
-                    [&](int32_t i, int32_t j, int32_t k) {
-                        out.push_back({Vec3d(i - a.i, j - a.j, k - a.k), up});
-                        return true;
-                    });
+    probeVerticalMove(mOcc, cur, a, -1, selfOrNull(), mSt.anchor, [&](int32_t i, int32_t j, int32_t k) {
+        out.push_back({Vec3d(i - a.i, j - a.j, k - a.k), up});
+        return true;
+    });
 }
 
 void EngineTurn::noteBlocker(const Ijk& b)

@@ -3,7 +3,10 @@
 #include "packing/Occupancy.h"
 #include "packing/Probe.h"
 
+#include <vdbpack/Error.h>
 #include <vdbpack/shape/AnalyticShapes.h>
+
+#include <tbb/parallel_for.h>
 
 #include <gtest/gtest.h>
 
@@ -89,4 +92,91 @@ TEST(OccupancyTest, ProbeDifferenceMatchesBruteForce)
         EXPECT_EQ(got, expected) << "axis " << axis;
         EXPECT_FALSE(expected.empty());
     }
+}
+
+TEST(OccupancyTest, ProbeVerticalMoveVisitsWhatProbeDifferenceVisits)
+{
+    // The same voxels in the same order, for sets with one run per column, several runs
+    // per column (a tilted ring) and touching runs that addColumn() keeps apart.
+    const double h = 0.5;
+    Pose rel;
+    rel.com = Vec3d(0.25, 0.25, 0.25);
+    rel.rotation = Quatd(Eigen::AngleAxisd(1.1, Vec3d(1, 0.3, 0).normalized()));
+    std::vector<VoxelSet> sets{voxelize(*makeRing(6.0, 6.0, 2.4), rel, h), voxelize(Cylinder(5.0, 3.0), rel, h)};
+    VoxelSet touching;
+    touching.reset(-2, -2, 4, 4);
+    for (int n = 0; n < 16; ++n) {
+        const std::vector<Span> runs{{-6, -3}, {-2, 1}, {3, 4}}; // [-6, 1] in two runs, then a gap
+        touching.addColumn(runs.data(), runs.data() + (n % 3 == 0 ? 1 : 3));
+    }
+    touching.finish();
+    sets.push_back(touching);
+    Occupancy occ(-20, -20, 40, 40, -20, 40);
+    std::mt19937 rng(9);
+    for (int n = 0; n < 3000; ++n) {
+        const int i = int(rng() % 30) - 15, j = int(rng() % 30) - 15, k = int(rng() % 30) - 15;
+        occ.set(i, j, k, k);
+    }
+    for (const VoxelSet& s : sets) {
+        const Ijk at{1, -2, 0};
+        for (int sign : {-1, +1}) {
+            std::vector<std::tuple<int, int, int>> general, vertical;
+            detail::probeDifference(occ, s, detail::offsetIjk(at, 2, sign), &s, at, nullptr, at, [&](int32_t i, int32_t j, int32_t k) {
+                general.emplace_back(i, j, k);
+                return true;
+            });
+            detail::probeVerticalMove(occ, s, at, sign, nullptr, at, [&](int32_t i, int32_t j, int32_t k) {
+                vertical.emplace_back(i, j, k);
+                return true;
+            });
+            EXPECT_EQ(vertical, general) << "sign " << sign;
+            EXPECT_FALSE(general.empty());
+        }
+    }
+}
+
+TEST(OccupancyTest, AboveTheReadyTopIsOccupied)
+{
+    Occupancy occ(0, 0, 4, 4, 0, 200);
+    occ.setReadyTop(70);
+    EXPECT_EQ(occ.readyTop(), 70);
+    EXPECT_FALSE(occ.any(1, 1, 0, 70));
+    EXPECT_TRUE(occ.any(1, 1, 60, 71));
+    std::vector<int> got;
+    occ.forEachSet(1, 1, 68, 73, [&](int32_t k) {
+        got.push_back(k);
+        return true;
+    });
+    EXPECT_EQ(got, (std::vector<int>{71, 72, 73}));
+    occ.setReadyTop(500); // clamped to the domain
+    EXPECT_EQ(occ.readyTop(), 200);
+    EXPECT_FALSE(occ.any(1, 1, 0, 200));
+}
+
+TEST(OccupancyTest, SharedWritesFromManyThreadsEndAsSerialWrites)
+{
+    // Every voxel of a few columns belongs to one task of many; the tasks set and clear
+    // their own voxels at the same time, in the same 64-voxel words.
+    Occupancy serial(0, 0, 2, 2, 0, 191), shared(0, 0, 2, 2, 0, 191);
+    shared.allocateThrough(191);
+    constexpr int TASKS = 64;
+    auto play = [](Occupancy& occ, int task, bool concurrent) {
+        for (int round = 0; round < 50; ++round)
+            for (int k = task; k < 192; k += TASKS)
+                for (int c = 0; c < 4; ++c) {
+                    const bool value = ((k * 7 + c * 3 + round) % 5) < 3;
+                    if (concurrent) occ.writeShared(c / 2, c % 2, k, k, value);
+                    else occ.write(c / 2, c % 2, k, k, value);
+                }
+    };
+    for (int t = 0; t < TASKS; ++t) play(serial, t, false);
+    tbb::parallel_for(0, TASKS, [&](int t) { play(shared, t, true); });
+    for (int c = 0; c < 4; ++c)
+        for (int k = 0; k < 192; ++k) EXPECT_EQ(shared.any(c / 2, c % 2, k, k), serial.any(c / 2, c % 2, k, k)) << c << " " << k;
+    EXPECT_GT(serial.memoryBytes(), 0u);
+
+    Occupancy unallocated(0, 0, 2, 2, 0, 191);
+    unallocated.allocateThrough(63);
+    EXPECT_NO_THROW(unallocated.writeShared(0, 0, 10, 20, true));
+    EXPECT_THROW(unallocated.writeShared(0, 0, 60, 70, true), Error);
 }

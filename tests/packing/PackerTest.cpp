@@ -305,3 +305,57 @@ TEST(PackerTest, MixtureFeedsEveryKindInItsCount)
     EXPECT_EQ(counts["rings"], 4);
     expectValidBed(bed, res);
 }
+
+TEST(PackerTest, TallColumnPacksTheSameBedInLittleMoreMemory)
+{
+    // The container is written into the occupancy only up to a margin above the bed, so
+    // a column ten times taller gives the same bed and allocates about as much.
+    Bed shortBed = smallBed(makeRing(5.0, 5.0, 2.0), 16, 0.5, 24.0, 60.0, PackMode::Cgp, 5);
+    Bed tallBed = smallBed(makeRing(5.0, 5.0, 2.0), 16, 0.5, 24.0, 600.0, PackMode::Cgp, 5);
+    PackOptions opt;
+    opt.threads = 2;
+    const PackResult a = packBed(shortBed, opt), b = packBed(tallBed, opt);
+    ASSERT_EQ(a.pellets.size(), b.pellets.size());
+    for (size_t n = 0; n < a.pellets.size(); ++n) {
+        EXPECT_EQ(a.pellets[n].pose.com, b.pellets[n].pose.com) << "pellet " << n + 1;
+        EXPECT_EQ(a.pellets[n].pose.rotation.coeffs(), b.pellets[n].pose.rotation.coeffs()) << "pellet " << n + 1;
+    }
+    expectValidBed(tallBed, b);
+    EXPECT_EQ(b.stepReplays, 0) << "the automatic margin should hold a pellet's rise";
+    EXPECT_LT(b.occupancyTopMm, 150);
+    // The whole tall column would be 1200 voxels high: 19 chunks of 64 voxels.
+    const double chunk = double(a.occupancyBytes) / std::ceil((60.0 + 1.0) / 0.5 / 64.0);
+    EXPECT_LE(double(b.occupancyBytes), 2.0 * double(a.occupancyBytes));
+    EXPECT_LT(double(b.occupancyBytes), 0.5 * 19 * chunk);
+}
+
+TEST(PackerTest, StepsThatReadAboveTheOccupancyTopArePlayedAgain)
+{
+    // Three rings start lying on the base and nothing more is fed. With a one-voxel
+    // margin their taps reach above the part of the column written into the occupancy;
+    // those steps are played again, and the bed is the one of the default margin.
+    Bed bed = smallBed(makeRing(5.0, 5.0, 2.0), 3, 0.5, 24.0, 300.0, PackMode::Cgp, 3);
+    bed.packing.cgp.tapAmplitude = 2.5; // lifts of up to 5 voxels
+    bed.packing.reboundProbability = 0.9;
+    PackOptions opt;
+    opt.threads = 2;
+    for (int n = 0; n < 3; ++n) {
+        StartPellet sp;
+        sp.pose.com = Vec3d(-6.0 + 6.0 * n, 0.5 * n, 2.6); // lying flat on the base
+        sp.pose.rotation = Quatd::Identity();
+        opt.startPellets.push_back(sp);
+    }
+    const PackResult a = packBed(bed, opt);
+    opt.readyMarginVoxels = 1;
+    const PackResult b = packBed(bed, opt);
+    EXPECT_GT(b.stepReplays, 0) << "occupancy top " << b.occupancyTopMm << " mm, default " << a.occupancyTopMm << " mm";
+    EXPECT_LT(b.occupancyTopMm, a.occupancyTopMm);
+    ASSERT_EQ(a.pellets.size(), 3u);
+    ASSERT_EQ(a.pellets.size(), b.pellets.size());
+    for (size_t n = 0; n < a.pellets.size(); ++n) {
+        EXPECT_EQ(a.pellets[n].pose.com, b.pellets[n].pose.com) << "pellet " << n + 1;
+        EXPECT_EQ(a.pellets[n].pose.rotation.coeffs(), b.pellets[n].pose.rotation.coeffs()) << "pellet " << n + 1;
+    }
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.rotationsTried, b.rotationsTried);
+}

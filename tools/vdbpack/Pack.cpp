@@ -16,7 +16,6 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
-#include <sys/resource.h>
 #include <unistd.h>
 
 namespace vdbpack::cli {
@@ -94,13 +93,6 @@ private:
     std::chrono::steady_clock::time_point mLast = mStart;
 };
 
-long peakMemoryKb()
-{
-    struct rusage ru {};
-    getrusage(RUSAGE_SELF, &ru);
-    return ru.ru_maxrss;
-}
-
 /// Pack one replicate into @a outDir, analyse it, and return the exit code of the run.
 int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std::string& outDir, int threads,
             const PackCliOptions& o)
@@ -122,13 +114,13 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     info.overrides = overrides;
     info.threads = threads;
     info.cpuSeconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
-    info.peakMemoryKb = peakMemoryKb();
+    info.peakMemoryKb = processPeakMemoryKb();
     writePackOutput(outDir, bed, res, info);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
 
     std::printf("%s\n", res.message.c_str());
-    std::printf("pellets fed %ld, at rest %ld, locked %ld; steps %lld; wall %.2f s, cpu %.2f s, peak memory %.1f MB\n",
+    std::printf("pellets fed %ld, at rest %ld, locked %ld; steps %lld; wall %.2f s, cpu %.2f s, packing peak memory %.1f MB\n",
                 res.fed, res.atRest, res.locked, (long long)res.steps, res.wallSeconds, info.cpuSeconds,
                 double(info.peakMemoryKb) / 1024.0);
     std::printf("wrote %s/{bed.vdb,pellets.csv,run.json,bed.toml,effective-bed.toml}\n", outDir.c_str());
@@ -147,7 +139,10 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
         writeAnalysis(outDir, r, w);
         std::fputs(bulkFiguresText(r).c_str(), stdout);
         std::printf("wrote %s/{radial.csv,axial.csv,summary.json%s}\n", outDir.c_str(), o.report ? ",report.html" : "");
+        // run.json's peak is the whole process's, the analysis included.
+        recordProcessPeakMemory(outDir);
     }
+    std::printf("peak memory of the process %.1f MB (run.json: peak_memory_mb)\n", double(processPeakMemoryKb()) / 1024.0);
     if (res.stopped == StopReason::FeedBlocked) {
         std::fprintf(stderr, "vdbpack: error: %s\n", res.message.c_str());
         return EXIT_FEED_BLOCKED;

@@ -19,12 +19,21 @@ struct RunInfo {
     std::vector<std::string> overrides;  ///< key=value overrides applied to the bed file
     int threads = 0;                     ///< worker threads used
     double cpuSeconds = 0;               ///< process CPU time of the run
-    long peakMemoryKb = 0;               ///< peak resident memory of the process (kB)
+    long peakMemoryKb = 0;               ///< peak resident memory of the process when packBed() returned (kB)
 };
+
+/// @return the peak resident memory of this process so far (kB, getrusage's ru_maxrss)
+long processPeakMemoryKb();
 
 /// Create @a outDir if needed and write the run into it.
 /// @throws IoError naming the folder or file that cannot be written
 void writePackOutput(const std::string& outDir, const Bed& bed, const PackResult& result, const RunInfo& info);
+
+/// Set run.json's "peak_memory_mb" in @a outDir to the process's peak resident memory
+/// now: call it when the command has done everything it does with the run (writing the
+/// grids, the analysis), so that the figure is the whole process's peak.
+/// @throws IoError naming run.json when it cannot be read or rewritten
+void recordProcessPeakMemory(const std::string& outDir);
 
 /// @return the run.json document of a run (also written by writePackOutput)
 nlohmann::json runRecord(const Bed& bed, const PackResult& result, const RunInfo& info);

@@ -74,6 +74,11 @@ struct PackOptions {
     /// until they first touch something. Used by tests and experiments (a single pellet
     /// on a slope, a tilted cylinder on the floor).
     std::vector<StartPellet> startPellets;
+    /// Voxels above the highest touched pellet to which the container is written into
+    /// the occupancy before each step; 0 = about twice what a pellet can rise in a turn.
+    /// The bed does not depend on it (a step that reads higher is played again); tests
+    /// set it small to make that happen.
+    int readyMarginVoxels = 0;
 };
 
 struct PackResult {
@@ -88,6 +93,8 @@ struct PackResult {
     double fillLevel = 0;              ///< mm, as in PackProgress (0 when feeding by count)
     double wallSeconds = 0;
     size_t occupancyBytes = 0;         ///< memory of the occupancy bit grid
+    int occupancyTopMm = 0;            ///< height (mm, rounded up) to which the container was written into it
+    int64_t stepReplays = 0;           ///< steps whose turns were played again: they read above that height
     int64_t turns = 0;                 ///< pellet turns played
     int64_t rotationsTried = 0, rotationsDone = 0;
     int64_t commitConflicts = 0;       ///< turns rejected because of a neighbour's move in the same step

@@ -1,0 +1,113 @@
+#!/usr/bin/env bash
+# Side by side with a rigid-body solver: packs the same bed with vdbpack and with the
+# Blender (Bullet) harness, one after the other on this machine, and prints wall time,
+# CPU time, peak memory and bulk voidage of each (medians over the repeats), the time
+# ratio and each bed's error against the measured bulk voidage. Timed: vdbpack's packing
+# (`pack --no-analysis`, writing the bed included) and Blender's whole run. Both beds are measured
+# with vdbpack's own analysis (the Blender bed through its pose table), the same bands.
+# Figures, not pass/fail: the machines are shared and noisy (docs/engine.md, "Measured cost").
+#
+# usage: tools/bench/side-by-side.sh --harness PACK_BED.py [--case reference|table1|both]
+#          [--repeats N] [--threads T] [--blender BIN] [--build DIR] [--out DIR]
+#   --harness  the rigid-body harness (for example ../shared/peers/blender/pack_bed.py)
+#   --case     reference: the paper's run, 135 HC4 rings, vdbpack at 0.2 mm
+#                         (data/beds/hc4-reference.toml), Blender --bed HC4 (135 rings);
+#              table1:    the Table 1 HC4 bed filled to 60 mm, vdbpack at 0.5 mm
+#                         (data/beds/hc4.toml, the validated coarse voxel size),
+#                         Blender --bed HC4 --n 205 (filled to about 57 mm);
+#              both (default)
+#   --repeats  runs of each (default 3); vdbpack takes seeds 1..N, Blender seeds 1..N
+#   --threads  vdbpack worker threads (default 2); Blender's solver runs on one core
+set -euo pipefail
+here=$(cd "$(dirname "$0")/../.." && pwd)
+build="$here/build"
+harness=""
+blender=blender
+case_sel=both
+repeats=3
+threads=2
+out=""
+die() { echo "side-by-side: $*" >&2; exit 2; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --harness) harness="${2:-}"; shift 2 ;;
+    --case) case_sel="${2:-}"; shift 2 ;;
+    --repeats) repeats="${2:-}"; shift 2 ;;
+    --threads) threads="${2:-}"; shift 2 ;;
+    --blender) blender="${2:-}"; shift 2 ;;
+    --build) build="${2:-}"; shift 2 ;;
+    --out) out="${2:-}"; shift 2 ;;
+    -h|--help) sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) die "unknown option '$1' (see --help)" ;;
+  esac
+done
+[ -n "$harness" ] || die "--harness PACK_BED.py is required (the Blender harness, e.g. ../shared/peers/blender/pack_bed.py)"
+[ -f "$harness" ] || die "--harness '$harness': no such file"
+case "$case_sel" in reference|table1|both) ;; *) die "--case '$case_sel': use reference, table1 or both" ;; esac
+[[ "$repeats" =~ ^[1-9][0-9]*$ ]] || die "--repeats '$repeats': a whole number >= 1"
+[[ "$threads" =~ ^[1-9][0-9]*$ ]] || die "--threads '$threads': a whole number >= 1"
+command -v "$blender" >/dev/null || die "--blender '$blender' not found; install Debian's blender (apt-get install blender)"
+[ -x /usr/bin/time ] || die "/usr/bin/time not found; install Debian's time package (apt-get install time)"
+bin="$build/bin/vdbpack"
+[ -x "$bin" ] || die "$bin not found; run tools/setup.sh first"
+harness=$(cd "$(dirname "$harness")" && pwd)/$(basename "$harness")
+[ -n "$out" ] || out=$(mktemp -d "${TMPDIR:-/tmp}/vdbpack-side-by-side.XXXXXX")
+mkdir -p "$out" || die "--out '$out': cannot create the folder"
+echo "side-by-side: results in $out" >&2
+
+timed() { # LOG CMD...: run CMD with GNU time's wall, user+sys and max RSS in LOG
+  local log=$1; shift
+  /usr/bin/time -f "%e %U %S %M" -o "$log" "$@"
+}
+
+one_case() { # name bed_file voxel_mm blender_args
+  local name=$1 bed=$2 voxel=$3 bargs=$4
+  for r in $(seq 1 "$repeats"); do
+    local vd="$out/$name/vdbpack-s$r" bd="$out/$name/blender-s$r"
+    mkdir -p "$vd" "$bd"
+    echo "side-by-side: $name vdbpack seed $r ($threads threads, $voxel mm)" >&2
+    timed "$vd/time.txt" "$bin" pack "$bed" -o "$vd" -q --seed "$r" --threads "$threads" --no-analysis \
+      "grid.voxel_size=$voxel" >"$vd/stdout.txt"
+    "$bin" analyze "$vd/bed.vdb" --no-report -q
+    echo "side-by-side: $name blender seed $r" >&2
+    # shellcheck disable=SC2086
+    timed "$bd/time.txt" "$blender" -b --factory-startup --python "$harness" -- --seed "$r" --out "$bd" $bargs \
+      >"$bd/stdout.txt" 2>"$bd/stderr.txt" || { tail -5 "$bd/stderr.txt" >&2; die "blender failed (log: $bd/stderr.txt)"; }
+    [ -s "$bd/poses.csv" ] || die "blender wrote no poses.csv in $bd"
+    # The rigid-body bed measured like ours: its poses voxelised on the same lattice with
+    # our shapes and container, the same analysis and bands.
+    "$bin" analyze --poses "$bd/poses.csv" --bed "$bed" --voxel-size "$voxel" -o "$bd" --no-report -q
+  done
+}
+
+[ "$case_sel" = table1 ] || one_case reference "$here/data/beds/hc4-reference.toml" 0.2 "--bed HC4"
+[ "$case_sel" = reference ] || one_case table1 "$here/data/beds/hc4.toml" 0.5 "--bed HC4 --n 205"
+
+/usr/bin/python3 - "$out" "$here/data/reference/caulkin2009-table1.csv" <<'PY'
+import csv, json, os, statistics, sys
+root, table = sys.argv[1], sys.argv[2]
+measured = {r["bed"]: float(r["measured_bulk_voidage"]) for r in csv.DictReader(open(table))}["HC4"]
+def runs(case, tool):
+    d = os.path.join(root, case)
+    out = []
+    for name in sorted(os.listdir(d)):
+        if not name.startswith(tool + "-"):
+            continue
+        wall, user, sys_, rss = open(os.path.join(d, name, "time.txt")).read().split()[-4:]
+        summary = json.load(open(os.path.join(d, name, "summary.json")))
+        out.append(dict(wall=float(wall), cpu=float(user) + float(sys_), rss=float(rss) / 1024, bulk=summary["bulk_voidage"]))
+    return out
+med = lambda rs, k: statistics.median(r[k] for r in rs)
+print("| case | tool | runs | wall s | cpu s | peak MB | bulk voidage | error vs measured %.3f |" % measured)
+print("|---|---|---|---|---|---|---|---|")
+for case in ("reference", "table1"):
+    if not os.path.isdir(os.path.join(root, case)):
+        continue
+    rows = {t: runs(case, t) for t in ("vdbpack", "blender")}
+    for t, rs in rows.items():
+        b = med(rs, "bulk")
+        print(f"| {case} | {t} | {len(rs)} | {med(rs, 'wall'):.1f} | {med(rs, 'cpu'):.1f} | {med(rs, 'rss'):.0f} | "
+              f"{b:.4f} | {100 * (b - measured) / measured:+.1f} % |")
+    ratio = med(rows["blender"], "wall") / med(rows["vdbpack"], "wall")
+    print(f"| {case} | blender / vdbpack wall time | | {ratio:.1f}x | | | | |")
+PY
