@@ -33,3 +33,11 @@ if(Python3_Interpreter_FOUND)
 else()
   message(WARNING "Python 3.11 not found: the tools/validate.py tests are not run")
 endif()
+
+# tools/cluster/make-array.sh end to end against a fake sbatch (bash, coreutils, awk; docs/cluster.md).
+find_program(BASH_PROGRAM bash)
+if(BASH_PROGRAM)
+  add_test(NAME cluster_make_array
+           COMMAND ${BASH_PROGRAM} ${PROJECT_SOURCE_DIR}/tests/cluster/test-make-array.sh $<TARGET_FILE:vdbpack_cli>)
+  set_tests_properties(cluster_make_array PROPERTIES TIMEOUT 180 PROCESSORS 2)
+endif()
