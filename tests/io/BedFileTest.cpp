@@ -507,6 +507,25 @@ TEST_F(BedFileTest, TooFineVoxelSizeIsRefusedForMemory)
                          "GB of memory, more than 75% of the", "GB of physical memory"});
 }
 
+TEST_F(BedFileTest, MemoryEstimateGrowsWithTheBedNotWithAnEmptyColumnAbove)
+{
+    // The engine writes the container into its grid only up to a margin above the bed, so
+    // the Table 1 HC4 bed in a column ten times taller needs about the same memory; the
+    // same column filled ten times higher needs more.
+    std::string text = readText(VDBPACK_SOURCE_DIR "/data/beds/hc4.toml");
+    const size_t at = text.find("height = 100.0");
+    ASSERT_NE(at, std::string::npos);
+    Bed bed = loadBedFile(write("short.toml", text));
+    Bed tall = loadBedFile(write("tall.toml", text.replace(at, 14, "height = 1000")));
+    Bed deep = tall;
+    for (Bed* b : {&bed, &tall, &deep}) applyOverrides(*b, {"grid.voxel_size=0.5"});
+    applyOverrides(deep, {"feed.fill_height=600"});
+    const double a = estimateMemoryBytes(bed), b = estimateMemoryBytes(tall), c = estimateMemoryBytes(deep);
+    EXPECT_GT(a, 0.0);
+    EXPECT_LT(b, 1.5 * a);
+    EXPECT_GT(c, 4.0 * a);
+}
+
 TEST_F(BedFileTest, WallThinnerThanOneVoxelIsRefused)
 {
     const std::string msg = loadError("wall.toml", std::string(COLUMN) +
