@@ -34,6 +34,18 @@ else()
   message(WARNING "Python 3.11 not found: the tools/validate.py tests are not run")
 endif()
 
+# tools/ring-nesting.py overlap on pose tables with known answers (needs numpy: Debian's
+# /usr/bin/python3 with python3-numpy, which tools/setup.sh installs).
+find_program(NUMPY_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NUMPY_PYTHON3)
+  execute_process(COMMAND ${NUMPY_PYTHON3} -c "import numpy" RESULT_VARIABLE _numpy_missing OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(NUMPY_PYTHON3 AND NOT _numpy_missing)
+  add_test(NAME ring_nesting_py COMMAND ${NUMPY_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/test_ring_nesting.py)
+else()
+  message(WARNING "/usr/bin/python3 with numpy not found: the tools/ring-nesting.py tests are not run")
+endif()
+
 # tools/cluster/make-array.sh end to end against a fake sbatch (bash, coreutils, awk; docs/cluster.md).
 find_program(BASH_PROGRAM bash)
 if(BASH_PROGRAM)

@@ -13,6 +13,14 @@
       ring's hole volume that other pellets' solid fills, over the rings whose centre lies
       in the bulk zone of summary.json. Analytic inside tests on the poses of pellets.csv,
       so voxels play no part. Ring beds only (one central hole, one pellet kind).
+
+  tools/ring-nesting.py overlap POSES.csv [--diameter D] [--height H] [--hole HOLE_MM]
+      For a pose table of equal cylinders or rings from any tool (a DEM or rigid-body bed,
+      or pellets.csv): how much of each pellet's volume lies inside its neighbours (true
+      shapes, Monte Carlo), and for every ring whose hole a neighbour fills by more than
+      1 %, whether that neighbour also overlaps the ring's solid. A rigid-body solver with
+      triangle-mesh contacts lets pellets interpenetrate; this tells an edge held in a hole
+      from a pellet sunk into another (docs/engine.md, "What the beds show").
 """
 
 import argparse
@@ -119,6 +127,59 @@ def bed(args):
               f"{100 * (filled > 0.01).mean():.0f} % of the rings have more than 1 % of their hole filled")
 
 
+def overlap(args):
+    R, r, H = args.diameter / 2, args.hole / 2, args.height / 2
+    if not (0 <= r < R and H > 0):
+        die(f"need 0 <= hole ({args.hole} mm) < diameter ({args.diameter} mm) and a height > 0 ({args.height} mm)")
+    try:
+        rows = list(csv.DictReader(open(args.poses)))
+        pos = np.array([[float(t[c]) for c in ("x_mm", "y_mm", "z_mm")] for t in rows])
+        rot = [rotation(np.array([float(t[c]) for c in ("qw", "qx", "qy", "qz")])) for t in rows]
+    except (OSError, KeyError, ValueError) as e:
+        die(f"{args.poses}: {e!r} (expected a pose table with columns x_mm,y_mm,z_mm,qw,qx,qy,qz)")
+    if len(rows) < 2:
+        die(f"{args.poses}: needs at least two pellets")
+    rng = np.random.default_rng(1)
+    n = args.samples
+    solid_pts = ring_points(R, r, 2 * H, n, rng)
+    a, rr = rng.uniform(0, 2 * np.pi, n), r * np.sqrt(rng.uniform(0, 1, n))
+    hole_pts = np.stack([rr * np.cos(a), rr * np.sin(a), rng.uniform(-H, H, n)], 1)
+    volume, hole_volume = np.pi * (R * R - r * r) * 2 * H, np.pi * r * r * 2 * H
+    reach = 2 * np.hypot(R, H)
+
+    def inside(j, world):
+        body = (world - pos[j]) @ rot[j]
+        rho = np.hypot(body[:, 0], body[:, 1])
+        return (np.abs(body[:, 2]) <= H) & (rho <= R) & (rho >= r)
+
+    shares, nests = [], []
+    for i in range(len(pos)):
+        near = [j for j in np.flatnonzero(np.linalg.norm(pos - pos[i], axis=1) < reach) if j != i]
+        world = solid_pts @ rot[i].T + pos[i]
+        covered = np.zeros(n, bool)
+        per = {}
+        for j in near:
+            per[j] = inside(j, world)
+            covered |= per[j]
+        shares.append(covered.mean())
+        if r > 0:
+            hole_world = hole_pts @ rot[i].T + pos[i]
+            for j in near:
+                fill = inside(j, hole_world).mean()
+                if fill > 0.01:
+                    nests.append((fill, per[j].mean() * volume))
+    shares = np.array(shares)
+    print(f"{args.poses}: {len(pos)} pellets; share of a pellet's volume inside its neighbours: mean "
+          f"{100 * shares.mean():.2f} %, median {100 * np.median(shares):.2f} %, max {100 * shares.max():.2f} % "
+          f"(mean {shares.mean() * volume:.1f} of {volume:.0f} mm^3)")
+    if r > 0:
+        ov = np.array([o for _, o in nests])
+        with_overlap = int((ov > 1.0).sum()) if len(nests) else 0
+        print(f"holes filled more than 1 % by one neighbour: {len(nests)} pairs; in {with_overlap} of them "
+              f"the neighbour also overlaps the ring's solid by more than 1 mm^3"
+              + (f" (median overlap {np.median(ov):.1f} mm^3)" if len(nests) else ""))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -130,6 +191,13 @@ def main():
     b = sub.add_parser("bed", help="hole filling in packed ring beds")
     b.add_argument("run_dirs", nargs="+", help="vdbpack pack output folders")
     b.set_defaults(run=bed)
+    o = sub.add_parser("overlap", help="interpenetration and hole filling in a pose table")
+    o.add_argument("poses", help="pose table (id,x_mm,y_mm,z_mm,qw,qx,qy,qz)")
+    o.add_argument("--diameter", type=float, default=12.7, help="pellet diameter in mm (default 12.7)")
+    o.add_argument("--height", type=float, default=12.7, help="pellet height in mm (default 12.7)")
+    o.add_argument("--hole", type=float, default=0.0, help="hole diameter in mm (default 0: solid cylinders)")
+    o.add_argument("--samples", type=int, default=20000, help="Monte Carlo points per pellet (default 20000)")
+    o.set_defaults(run=overlap)
     args = p.parse_args()
     args.run(args)
 
