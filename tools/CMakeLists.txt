@@ -3,6 +3,7 @@ add_executable(vdbpack_cli
   vdbpack/CommandLine.cpp
   vdbpack/Voxelize.cpp
   vdbpack/Info.cpp
+  vdbpack/Params.cpp
   vdbpack/Pack.cpp
   vdbpack/Analyze.cpp vdbpack/Aggregate.cpp
   vdbpack/Export.cpp

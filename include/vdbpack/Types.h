@@ -1,7 +1,7 @@
 /// @file Types.h
 /// @brief Basic value types shared by every module: world positions, poses and voxel runs.
 ///
-/// Conventions (see docs/conventions.md):
+/// Conventions (docs/bed-file.md, "Units and frames"):
 /// - World units are millimetres; z points up; the container axis is x = y = 0 and
 ///   the inside of the container base is at z = 0.
 /// - Index space: voxel (i, j, k) of a lattice with edge h covers

@@ -1,6 +1,6 @@
 /// @file analysis/Aggregate.cpp
 /// @brief aggregateRuns(): mean and spread of the profiles and bulk figures of several
-/// analysed runs (replicates with different seeds, spec section 6).
+/// analysed runs (replicates with different seeds; docs/analysis.md).
 #include <vdbpack/analysis/AnalysisOutput.h>
 
 #include "analysis/Measure.h"

@@ -3,13 +3,18 @@
 /// reference as text and Markdown, all generated from the options registry.
 #include <vdbpack/io/BedFile.h>
 
+#include <vdbpack/Error.h>
+
 #include "io/BedOptions.h"
 
 #include <vdbpack/Version.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 namespace vdbpack {
 
@@ -166,13 +171,29 @@ std::string effectiveBedToml(const Bed& bed)
     return os.str();
 }
 
-std::string parameterHelp()
+namespace {
+
+/// @return the section of a help group's title ("packing", "container", "pellets") and
+///         the type or shape it is about ("ring"; "" for a plain section)
+std::pair<std::string, std::string> helpTopic(const std::string& title)
+{
+    const size_t a = title.find_first_not_of('['), b = title.find(']');
+    const std::string section = title.substr(a, b - a);
+    const size_t q0 = title.find('"'), q1 = q0 == std::string::npos ? q0 : title.find('"', q0 + 1);
+    return {section, q1 == std::string::npos ? "" : title.substr(q0 + 1, q1 - q0 - 1)};
+}
+
+std::string helpText(const std::string& topic)
 {
     std::ostringstream os;
     os << "Bed-file keys: key = default (unit) valid range, then the meaning.\n"
           "Keys of [grid], [feed], [packing] and [analysis] can be overridden as section.key=value\n"
           "(e.g. packing.rebound_probability=0.3). docs/bed-file.md describes the format.\n";
+    bool any = false;
     for (const HelpGroup& g : helpGroups()) {
+        const auto [section, kind] = helpTopic(g.title);
+        if (!topic.empty() && topic != section && topic != kind) continue;
+        any = true;
         os << "\n" << g.title << ": " << g.note << "\n";
         for (const HelpRow& r : g.rows) {
             os << "  " << r.key << " = " << r.defaultText;
@@ -181,7 +202,35 @@ std::string parameterHelp()
             os << "\n" << wrap(r.help, 6, 92);
         }
     }
+    if (!any) {
+        const std::vector<std::string> topics = parameterHelpTopics();
+        std::string list;
+        for (const std::string& t : topics) list += (list.empty() ? "" : ", ") + t;
+        const std::string near = closestMatch(topic, topics);
+        throw BedFileError("no bed-file section, container type or pellet shape is called \"" + topic + "\"" +
+                           (near.empty() ? "" : " (did you mean " + near + "?)") + "; valid: " + list);
+    }
     return os.str();
+}
+
+} // namespace
+
+std::string parameterHelp() { return helpText(""); }
+
+std::string parameterHelp(const std::string& topic) { return helpText(topic); }
+
+std::vector<std::string> parameterHelpTopics()
+{
+    std::vector<std::string> topics;
+    auto add = [&](const std::string& t) {
+        if (!t.empty() && std::find(topics.begin(), topics.end(), t) == topics.end()) topics.push_back(t);
+    };
+    for (const HelpGroup& g : helpGroups()) {
+        const auto [section, kind] = helpTopic(g.title);
+        add(section);
+        add(kind);
+    }
+    return topics;
 }
 
 std::string parameterReferenceMarkdown()

@@ -504,7 +504,7 @@ void applyOverrides(Bed& bed, const std::vector<std::string>& overrides)
             const std::string near = closestMatch(name, names);
             std::string problem = "unknown key " + name;
             if (!near.empty()) problem += " (did you mean " + near + "?)";
-            else problem += " (keys of [grid], [feed], [packing] and [analysis] can be overridden; parameterHelp() lists them)";
+            else problem += " (keys of [grid], [feed], [packing] and [analysis] can be overridden; `vdbpack params` lists them)";
             diag.add(0, ctx + problem);
             continue;
         }

@@ -570,8 +570,8 @@ std::vector<HelpGroup> helpGroups()
     const char* notes[][2] = {
         {"grid", "The lattice"},
         {"feed", "When to stop feeding: at least one of every kind has a count, count > 0, fill_height > 0"},
-        {"packing", "Feeding and motion (spec sections 4-5)"},
-        {"analysis", "Bed measurement (spec section 6)"},
+        {"packing", "Feeding and motion (docs/engine.md)"},
+        {"analysis", "Bed measurement (docs/analysis.md)"},
     };
     for (auto& note : notes) {
         HelpGroup g{std::string("[") + note[0] + "]", note[1], {}};

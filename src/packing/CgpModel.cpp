@@ -1,5 +1,5 @@
 /// @file packing/CgpModel.cpp
-/// @brief Collision-guided packing, DigiCGP (spec 5.2): gravity, taps, support-based
+/// @brief Collision-guided packing, DigiCGP: gravity, taps, support-based
 /// tipping, slides and the moves and turns that the contacts steer (docs/engine.md).
 #include "packing/Models.h"
 #include "packing/Moves.h"

@@ -1,5 +1,5 @@
 /// @file packing/Feeder.h
-/// @brief Feeding the column (spec section 4; private to src/packing): the sequence of
+/// @brief Feeding the column (docs/engine.md, "Settling, locking, feeding, stopping"; private to src/packing): the sequence of
 /// pellet kinds, the feed rate, entry positions in the hopper orifice, the fill level and
 /// top-ups.
 #pragma once

@@ -8,9 +8,9 @@
 
 namespace vdbpack::detail {
 
-/// The random walk of DigiPac (spec 5.1): WalkModel.cpp.
+/// The random walk of DigiPac: WalkModel.cpp.
 std::unique_ptr<MotionModel> makeWalkModel();
-/// Collision-guided packing, DigiCGP (spec 5.2): CgpModel.cpp.
+/// Collision-guided packing, DigiCGP: CgpModel.cpp.
 std::unique_ptr<MotionModel> makeCgpModel();
 
 } // namespace vdbpack::detail

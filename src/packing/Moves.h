@@ -28,7 +28,7 @@ bool moveWithRebound(TurnContext& ctx, int axis, int sign, std::vector<Contact>*
 /// @param contacts  receives the collision points of blocked horizontal moves (may be null)
 void latticeMove(TurnContext& ctx, const int dir[3], int voxels, std::vector<Contact>* contacts = nullptr);
 
-/// One random-walk turn (spec 5.1): one of the 26 lattice directions at random, moved one
+/// One random-walk turn (docs/engine.md, "The walk turn"): one of the 26 lattice directions at random, moved one
 /// step (stepVoxels() voxels) by latticeMove(), and with @a rotationProbability a random
 /// rotation about the COM.
 void walkTurn(TurnContext& ctx, double rotationProbability);

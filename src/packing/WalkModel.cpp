@@ -1,5 +1,5 @@
 /// @file packing/WalkModel.cpp
-/// @brief The random walk of DigiPac (spec 5.1).
+/// @brief The random walk of DigiPac (docs/engine.md, "The walk turn").
 #include "packing/Models.h"
 #include "packing/Moves.h"
 

@@ -7,6 +7,7 @@
 /// Packing runs use the demo bed with few pellets (feed.count=8), so that each test takes
 /// well under a second; the SIGINT test packs a slower bed for about two seconds.
 #include <vdbpack/Version.h>
+#include <vdbpack/io/BedFile.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -240,6 +241,29 @@ TEST_F(CliTest, BadCommandLineExitsTwo)
         EXPECT_FALSE(e.err.empty()) << e;
     }
     EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(CliTest, ParamsPrintsTheKeysAndNamesAWrongTopic)
+{
+    // What the error message of an unknown override key promises.
+    const Exit bad = run({"pack", bedPath("demo.toml"), "-o", (mDir / "out").string(), "packing.no_such_key=1"});
+    EXPECT_EQ(bad.code, 1) << bad;
+    EXPECT_NE(bad.err.find("vdbpack params"), std::string::npos) << bad;
+
+    const Exit all = run({"params"});
+    EXPECT_EQ(all.code, 0) << all;
+    EXPECT_EQ(all.out, vdbpack::parameterHelp());
+    const Exit packing = run({"params", "packing"});
+    EXPECT_EQ(packing.code, 0) << packing;
+    EXPECT_EQ(packing.out, vdbpack::parameterHelp("packing"));
+    EXPECT_NE(packing.out.find("rebound_probability = 0.4"), std::string::npos) << packing;
+    EXPECT_EQ(packing.out.find("voxel_size"), std::string::npos) << packing;
+
+    const Exit wrong = run({"params", "pakcing"});
+    EXPECT_EQ(wrong.code, 2) << wrong;
+    EXPECT_TRUE(wrong.out.empty()) << wrong;
+    EXPECT_NE(wrong.err.find("\"pakcing\""), std::string::npos) << wrong;
+    EXPECT_NE(wrong.err.find("did you mean packing?"), std::string::npos) << wrong;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -968,6 +968,38 @@ TEST_F(BedFileTest, ParameterHelpListsEveryKey)
     expectContains(help, {"rebound_probability = 0.4", "mode = \"cgp\"", "in [0, 1]"});
 }
 
+TEST_F(BedFileTest, ParameterHelpOfOneTopicHoldsItsKeysOnly)
+{
+    const std::string packing = parameterHelp("packing");
+    expectContains(packing, {"[packing]", "rebound_probability = 0.4", "tap_amplitude"});
+    // Group headers start a line; the text before them names every section.
+    for (const char* other : {"\n[grid]:", "\n[analysis]:", "\n[container]", "\n[[pellets]]", "  voxel_size =",
+                              "  end_exclusion ="})
+        EXPECT_EQ(packing.find(other), std::string::npos) << other;
+    const std::string ring = parameterHelp("ring");
+    expectContains(ring, {"[[pellets]] shape = \"ring\"", "hole_diameter"});
+    for (const char* other : {"shape = \"trilobe\"", "lobe_diameter", "\n[container]"})
+        EXPECT_EQ(ring.find(other), std::string::npos) << other;
+    // A section holds all its types; "mesh" is both a container type and a pellet shape.
+    const std::string container = parameterHelp("container");
+    expectContains(container, {"type = \"column\"", "type = \"box\"", "type = \"mesh\"", "tubes[].diameter"});
+    const std::string mesh = parameterHelp("mesh");
+    expectContains(mesh, {"[container] type = \"mesh\"", "[[pellets]] shape = \"mesh\""});
+    EXPECT_EQ(parameterHelp(""), parameterHelp());
+    // Every topic gives some help, and the whole help is every topic's groups.
+    const std::vector<std::string> topics = parameterHelpTopics();
+    for (const char* t : {"grid", "feed", "packing", "analysis", "container", "column", "pellets", "ring", "sphere"})
+        EXPECT_NE(std::find(topics.begin(), topics.end(), t), topics.end()) << t;
+    for (const std::string& t : topics) EXPECT_NO_THROW(parameterHelp(t)) << t;
+
+    try {
+        parameterHelp("trilobes");
+        ADD_FAILURE() << "an unknown topic was accepted";
+    } catch (const BedFileError& e) {
+        expectContains(e.what(), {"\"trilobes\"", "did you mean trilobe?", "valid: grid, feed, packing"});
+    }
+}
+
 TEST_F(BedFileTest, DocumentationHoldsTheGeneratedTables)
 {
     const std::string doc = readText(VDBPACK_SOURCE_DIR "/docs/bed-file.md");

@@ -28,6 +28,7 @@ Runner addPackCommand(CLI::App& app);
 Runner addAnalyzeCommand(CLI::App& app);
 Runner addAggregateCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
+Runner addParamsCommand(CLI::App& app);
 
 /// The whole command line as one string, for the reproducibility record.
 std::string commandLine();

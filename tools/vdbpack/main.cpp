@@ -24,6 +24,7 @@ int main(int argc, char** argv)
     add(cli::addAnalyzeCommand(app));
     add(cli::addAggregateCommand(app));
     add(cli::addExportCommand(app));
+    add(cli::addParamsCommand(app));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

@@ -1,5 +1,5 @@
 /// @file analysis/AnalysisParams.h
-/// @brief Parameters of bed measurement (spec section 6).
+/// @brief Parameters of bed measurement (docs/analysis.md).
 #pragma once
 
 namespace vdbpack {

@@ -1,5 +1,5 @@
 /// @file analysis/Voidage.h
-/// @brief Measuring a packed bed (spec section 6): packing height, axial and radial
+/// @brief Measuring a packed bed (docs/analysis.md): packing height, axial and radial
 /// voidage profiles, bulk voidage, pellet orientation and coordination number.
 ///
 /// Conventions (include/vdbpack/Types.h): lengths in mm, z up, the column axis is

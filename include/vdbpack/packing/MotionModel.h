@@ -1,5 +1,5 @@
 /// @file packing/MotionModel.h
-/// @brief Motion models: what one pellet does in one turn (spec section 5). The engine
+/// @brief Motion models: what one pellet does in one turn (docs/engine.md, "The cgp turn" and "The walk turn"). The engine
 /// (packing/Packer.h) feeds, steps, checks overlaps and commits; a model only decides
 /// which unit moves and rotations to try, through a TurnContext. A new model is a new
 /// subclass and one row of motionModels(); the engine does not change.

@@ -1,5 +1,5 @@
 /// @file packing/PackParams.h
-/// @brief Parameters of feeding and motion (spec sections 4-5): those every motion model
+/// @brief Parameters of feeding and motion (docs/engine.md): those every motion model
 /// shares (PackParams) and each model's own (WalkParams, CgpParams). docs/bed-file.md
 /// lists them all with their bed-file keys.
 ///
@@ -22,7 +22,7 @@ enum class PackMode { Walk, Cgp };
 /// @return the mode's name ("walk", "cgp"), from the motion-model table
 const char* toString(PackMode mode);
 
-/// Parameters of the random walk, DigiPac (spec 5.1).
+/// Parameters of the random walk, DigiPac (docs/engine.md, "The walk turn").
 struct WalkParams {
     double rotationProbability = 0.5; ///< chance per turn of a random rotation trial
 };
@@ -36,7 +36,7 @@ enum class CgpTipping {
 /// @return "support" or "torque"
 const char* toString(CgpTipping tipping);
 
-/// Parameters of collision-guided packing, DigiCGP (spec 5.2, docs/engine.md).
+/// Parameters of collision-guided packing, DigiCGP (docs/engine.md, "The cgp turn").
 struct CgpParams {
     double tapProbability = 0.8;          ///< chance per blocked turn of a tap
     double tapAmplitude = 1.1;            ///< mm: a tap lifts and shifts a pellet by up to this (fitted on HC1, docs/calibration.md)

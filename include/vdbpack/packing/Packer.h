@@ -1,6 +1,6 @@
 /// @file packing/Packer.h
 /// @brief The packing engine: feeds pellets into the container and steps them with a
-/// motion model until the bed has settled (spec sections 4-5).
+/// motion model until the bed has settled (docs/engine.md).
 ///
 /// Each step every mobile pellet gets one turn. Turns are computed in parallel (TBB)
 /// against the state at the start of the step, each with its own counter-based random
