@@ -202,21 +202,26 @@ void Engine::lock()
     // every unlocked pellet touching its box is at rest too (so no locked pellet is left
     // hanging over a neighbour that still sinks).
     const double lockBelow = mBedTop - mParams.lockDepth * mD;
+    // The boxes of the pellets still moving, once (there are few of them; the resting
+    // candidates may be many in a tall bed).
+    thread_local std::vector<detail::Box> moving;
+    moving.clear();
+    bool anyCandidate = false;
+    for (size_t idx : mMobile) {
+        const PelletState& st = mPellets[idx];
+        if (st.status != PelletStatus::AtRest && st.status != PelletStatus::Locked)
+            moving.push_back(detail::boxOf(st.solid, st.anchor));
+        else if (st.status == PelletStatus::AtRest && voxelCentre(st.anchor.k, mH) < lockBelow)
+            anyCandidate = true;
+    }
+    if (!anyCandidate) return;
     std::vector<size_t> lock;
     for (size_t idx : mMobile) {
         const PelletState& st = mPellets[idx];
         if (st.status != PelletStatus::AtRest || voxelCentre(st.anchor.k, mH) >= lockBelow) continue;
         const detail::Box box = detail::boxOf(st.solid, st.anchor);
-        bool settled = true;
-        for (size_t other : mMobile) {
-            const PelletState& q = mPellets[other];
-            if (other == idx || q.status == PelletStatus::AtRest || q.status == PelletStatus::Locked) continue;
-            if (detail::boxOf(q.solid, q.anchor).touches(box)) {
-                settled = false;
-                break;
-            }
-        }
-        if (settled) lock.push_back(idx);
+        if (std::none_of(moving.begin(), moving.end(), [&](const detail::Box& b) { return b.touches(box); }))
+            lock.push_back(idx);
     }
     for (size_t idx : lock) mPellets[idx].status = PelletStatus::Locked;
 }
