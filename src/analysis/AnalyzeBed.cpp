@@ -4,6 +4,7 @@
 #include "analysis/GridMeasure.h"
 #include "analysis/Measure.h"
 
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/Error.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/VdbFile.h>
@@ -87,7 +88,7 @@ VdbHeader readHeader(const std::string& path)
         if (openvdb::MetaMap::Ptr meta = file.getMetadata()) {
             for (auto it = meta->beginMeta(); it != meta->endMeta(); ++it) {
                 if (!it->second) continue;
-                if (it->first == "voxel_size") {
+                if (it->first == vdbkeys::VOXEL_SIZE) {
                     bool ok;
                     hdr.voxelSizeMeta = metaNumber(*it->second, ok);
                     if (!ok || !(hdr.voxelSizeMeta > 0))
@@ -100,7 +101,7 @@ VdbHeader readHeader(const std::string& path)
         openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
         for (const openvdb::GridBase::Ptr& g : *grids) {
             hdr.grids.emplace_back(g->getName(), g->valueType());
-            if (auto m = g->getMetadata<openvdb::DoubleMetadata>("voxel_size_mm"))
+            if (auto m = g->getMetadata<openvdb::DoubleMetadata>(vdbkeys::GRID_VOXEL_SIZE_MM))
                 hdr.gridVoxelSizeMeta[g->getName()] = m->value();
         }
     });
@@ -131,11 +132,11 @@ std::pair<std::string, std::string> chooseGrid(const std::string& path, const Vd
                                 "; the solid must be an int32 (pellet ids), float/double (solid > 0.5), bool or mask grid");
         return *g;
     }
-    if (const auto* g = find("pellet_id"); g && g->second == "int32") return *g;
-    if (const auto* g = find("density"); g && (g->second == "float" || g->second == "double")) return *g;
+    if (const auto* g = find(vdbkeys::PELLET_ID); g && g->second == "int32") return *g;
+    if (const auto* g = find(vdbkeys::DENSITY); g && (g->second == "float" || g->second == "double")) return *g;
     std::vector<std::pair<std::string, std::string>> candidates;
     for (const auto& g : hdr.grids)
-        if (g.first != "container" && measurableType(g.second)) candidates.push_back(g);
+        if (g.first != vdbkeys::CONTAINER && measurableType(g.second)) candidates.push_back(g);
     if (candidates.size() == 1) return candidates[0];
     if (candidates.empty())
         throw AnalysisError(path + ": not a bed: it holds no grid that can be the solid (grids: " + list +
@@ -206,7 +207,7 @@ double metaNumberKey(const std::string& path, const VdbHeader& hdr, const char* 
 /// The bed file stored in the metadata, parsed (null when absent or unreadable).
 std::unique_ptr<Bed> storedBed(const std::string& path, const VdbHeader& hdr, std::string* problem)
 {
-    for (const char* key : {"effective_bed", "bed_file"}) {
+    for (const char* key : {vdbkeys::EFFECTIVE_BED, vdbkeys::BED_FILE}) {
         auto it = hdr.meta.find(key);
         if (it == hdr.meta.end() || it->second.empty()) continue;
         try {
@@ -226,17 +227,17 @@ void geometryFromFile(const std::string& path, const VdbHeader& hdr, const Geome
 {
     std::vector<std::string> parts;
     bool present = false;
-    auto kind = hdr.meta.find("container_kind");
+    auto kind = hdr.meta.find(vdbkeys::CONTAINER_KIND);
     if (opt.columnDiameter > 0) {
         g.innerRadius = 0.5 * opt.columnDiameter;
         parts.push_back("diameter from --column-diameter");
     } else {
         if (kind != hdr.meta.end() && kind->second != "column")
             throw AnalysisError(path + ": the container is a " + kind->second + " (" +
-                                (hdr.meta.count("container") ? hdr.meta.at("container") : std::string("?")) +
+                                (hdr.meta.count(vdbkeys::CONTAINER_TEXT) ? hdr.meta.at(vdbkeys::CONTAINER_TEXT) : std::string("?")) +
                                 "); the analysis measures cylindrical columns: give --column-diameter MM to measure "
                                 "the cylinder of that diameter about the axis x = y = 0");
-        g.innerRadius = metaNumberKey(path, hdr, "container_inner_radius_mm", present);
+        g.innerRadius = metaNumberKey(path, hdr, vdbkeys::CONTAINER_INNER_RADIUS_MM, present);
         if (!present)
             throw AnalysisError(path + ": no column geometry: the metadata container_inner_radius_mm is missing; give "
                                 "the column with --column-diameter MM (and --tubes x,y,d;... if it has internal tubes)");
@@ -246,14 +247,14 @@ void geometryFromFile(const std::string& path, const VdbHeader& hdr, const Geome
         g.height = opt.columnHeight;
         parts.push_back("height from --column-height");
     } else {
-        g.height = metaNumberKey(path, hdr, "container_height_mm", present);
+        g.height = metaNumberKey(path, hdr, vdbkeys::CONTAINER_HEIGHT_MM, present);
         if (present) parts.push_back("height from metadata container_height_mm");
         else notes.push_back("column height unknown: the packing height is not checked against it");
     }
     if (opt.tubes) {
         g.tubes = *opt.tubes;
         parts.push_back("tubes from --tubes");
-    } else if (auto it = hdr.meta.find("container_tubes"); it != hdr.meta.end()) {
+    } else if (auto it = hdr.meta.find(vdbkeys::CONTAINER_TUBES); it != hdr.meta.end()) {
         try {
             const nlohmann::json j = nlohmann::json::parse(it->second);
             for (const auto& t : j) g.tubes.push_back(Tube{t.at("x").get<double>(), t.at("y").get<double>(), t.at("diameter").get<double>()});
@@ -286,13 +287,13 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
     // The solid grid (and the container grid for the pictures).
     openvdb::GridBase::Ptr grid;
     openvdb::BoolGrid::Ptr container;
-    const bool wantContainer = opt.images && gridName != "container" &&
+    const bool wantContainer = opt.images && gridName != vdbkeys::CONTAINER &&
                                std::any_of(hdr.grids.begin(), hdr.grids.end(), [](const auto& g) {
-                                   return g.first == "container" && g.second == "bool";
+                                   return g.first == vdbkeys::CONTAINER && g.second == "bool";
                                });
     withFile(path, [&](openvdb::io::File& file) {
         grid = file.readGrid(gridName);
-        if (wantContainer) container = openvdb::gridPtrCast<openvdb::BoolGrid>(file.readGrid("container"));
+        if (wantContainer) container = openvdb::gridPtrCast<openvdb::BoolGrid>(file.readGrid(vdbkeys::CONTAINER));
     });
 
     // Lattice and column.
@@ -321,7 +322,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
     if (opt.geometry.dpv > 0) {
         g.dpv = opt.geometry.dpv;
     } else {
-        g.dpv = metaNumberKey(path, hdr, "pellet_diameter_dpv_mm", present);
+        g.dpv = metaNumberKey(path, hdr, vdbkeys::PELLET_DIAMETER_DPV_MM, present);
         if (!present && largest) g.dpv = largest->shape->dpv();
     }
     if (opt.geometry.dps > 0) g.dps = opt.geometry.dps;

@@ -1,6 +1,7 @@
 /// @file analysis/PoseBed.cpp
 /// @brief analyzePoses(): a pose table voxelised with the library's voxeliser into the
 /// pellet_id and container grids of a packed bed, then measured by measureSolidGrid().
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/analysis/PoseBed.h>
 
 #include "analysis/GridMeasure.h"
@@ -121,7 +122,7 @@ openvdb::Int32Grid::Ptr labelGrid(const std::vector<VoxelSet>& solids, double h,
         });
     }
     stats.claimedVoxels = (long long)ids->activeVoxelCount() + stats.containerVoxels;
-    ids->setName("pellet_id");
+    ids->setName(vdbkeys::PELLET_ID);
     ids->setTransform(latticeTransform(h));
     return ids;
 }

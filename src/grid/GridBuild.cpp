@@ -6,6 +6,7 @@
 /// direct offsets into the leaf), builds partial trees in parallel with TBB and merges
 /// them. The partial trees cover disjoint voxels, so the merged tree does not depend on
 /// how TBB split the work: the output is deterministic.
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <vdbpack/Error.h>
@@ -170,7 +171,7 @@ openvdb::Int32Grid::Ptr buildPelletIdGrid(const std::vector<const VoxelSet*>& so
     auto tree = detail::reduceTrees<TreeT>(RangeT(0, solids.size(), 8), 0, fill);
 
     auto grid = openvdb::Int32Grid::create(tree);
-    grid->setName("pellet_id");
+    grid->setName(vdbkeys::PELLET_ID);
     grid->setTransform(latticeTransform(h));
     grid->setGridClass(openvdb::GRID_UNKNOWN);
     return grid;
@@ -222,7 +223,7 @@ openvdb::BoolGrid::Ptr buildObstacleGrid(const Container& container, double h)
     tree->prune();
 
     auto grid = openvdb::BoolGrid::create(tree);
-    grid->setName("container");
+    grid->setName(vdbkeys::CONTAINER);
     grid->setTransform(latticeTransform(h));
     grid->setGridClass(openvdb::GRID_UNKNOWN);
     return grid;
@@ -234,7 +235,7 @@ openvdb::FloatGrid::Ptr buildDensityGrid(const openvdb::Int32Grid& pelletId)
     // Topology copy: active tiles and voxels get 1, everything else the background 0.
     auto tree = std::make_shared<openvdb::FloatTree>(pelletId.tree(), 0.0f, 1.0f, openvdb::TopologyCopy());
     auto grid = openvdb::FloatGrid::create(tree);
-    grid->setName("density");
+    grid->setName(vdbkeys::DENSITY);
     grid->setTransform(pelletId.transform().copy());
     grid->setGridClass(openvdb::GRID_FOG_VOLUME);
     return grid;

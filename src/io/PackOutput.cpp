@@ -1,4 +1,5 @@
 /// @file io/PackOutput.cpp
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/io/PackOutput.h>
 
 #include <vdbpack/Error.h>
@@ -120,17 +121,17 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
 std::map<std::string, std::string> bedVdbMetadata(const Bed& bed)
 {
     std::map<std::string, std::string> m;
-    m["bed_file"] = bed.sourceText;
-    m["bed_file_path"] = bed.sourcePath;
-    m["effective_bed"] = effectiveBedToml(bed);
-    m["pellet_diameter_dpv_mm"] = fmt(bed.pelletDiameter());
-    m["container_kind"] = bed.container->kind();
-    m["container"] = bed.container->describe();
-    m["container_inner_radius_mm"] = fmt(bed.container->innerRadius());
-    m["container_height_mm"] = fmt(bed.container->height());
+    m[vdbkeys::BED_FILE] = bed.sourceText;
+    m[vdbkeys::BED_FILE_PATH] = bed.sourcePath;
+    m[vdbkeys::EFFECTIVE_BED] = effectiveBedToml(bed);
+    m[vdbkeys::PELLET_DIAMETER_DPV_MM] = fmt(bed.pelletDiameter());
+    m[vdbkeys::CONTAINER_KIND] = bed.container->kind();
+    m[vdbkeys::CONTAINER_TEXT] = bed.container->describe();
+    m[vdbkeys::CONTAINER_INNER_RADIUS_MM] = fmt(bed.container->innerRadius());
+    m[vdbkeys::CONTAINER_HEIGHT_MM] = fmt(bed.container->height());
     nlohmann::json tubes = nlohmann::json::array();
     for (const Tube& t : bed.container->tubes()) tubes.push_back({{"x", t.x}, {"y", t.y}, {"diameter", t.diameter}});
-    m["container_tubes"] = tubes.dump();
+    m[vdbkeys::CONTAINER_TUBES] = tubes.dump();
     return m;
 }
 

@@ -1,5 +1,6 @@
 /// @file io/VdbFile.cpp
 /// @brief Writing and reading the bed .vdb (layout and metadata: docs/vdb-format.md).
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <vdbpack/Error.h>
@@ -23,16 +24,15 @@ namespace vdbpack {
 
 namespace {
 
-const char* const PELLET_ID = "pellet_id";
-const char* const CONTAINER = "container";
-const char* const DENSITY = "density";
-
+using vdbkeys::CONTAINER;
+using vdbkeys::DENSITY;
+using vdbkeys::PELLET_ID;
 /// File metadata keys the writer always sets itself (map entries of these names are ignored).
-const char* const KEY_VOXEL_SIZE = "voxel_size";
-const char* const KEY_VERSION = "vdbpack_version";
+using vdbkeys::VOXEL_SIZE;
+using vdbkeys::VERSION;
 /// Per-grid metadata copied onto each grid, so a grid extracted from the file keeps them.
-const char* const GRID_KEY_VOXEL_SIZE = "voxel_size_mm";
-const char* const GRID_KEY_VERSION = "vdbpack_version";
+using vdbkeys::GRID_VERSION;
+using vdbkeys::GRID_VOXEL_SIZE_MM;
 
 std::string formatDouble(double v)
 {
@@ -48,8 +48,8 @@ openvdb::GridBase::Ptr gridForWriting(const typename GridT::Ptr& grid, const cha
 {
     auto copy = grid->copy();
     copy->setName(name);
-    copy->insertMeta(GRID_KEY_VOXEL_SIZE, openvdb::DoubleMetadata(h));
-    copy->insertMeta(GRID_KEY_VERSION, openvdb::StringMetadata(version()));
+    copy->insertMeta(GRID_VOXEL_SIZE_MM, openvdb::DoubleMetadata(h));
+    copy->insertMeta(GRID_VERSION, openvdb::StringMetadata(version()));
     return copy;
 }
 
@@ -128,11 +128,11 @@ void writeBedVdb(const std::string& path, const BedVdb& bed)
     // File metadata: the caller's text entries, then the entries the writer owns.
     openvdb::MetaMap meta;
     for (const auto& [key, value] : bed.metadata) {
-        if (key == KEY_VOXEL_SIZE || key == KEY_VERSION || key.empty()) continue;
+        if (key == VOXEL_SIZE || key == VERSION || key.empty()) continue;
         meta.insertMeta(key, openvdb::StringMetadata(value));
     }
-    meta.insertMeta(KEY_VOXEL_SIZE, openvdb::DoubleMetadata(bed.voxelSize));
-    meta.insertMeta(KEY_VERSION, openvdb::StringMetadata(version()));
+    meta.insertMeta(VOXEL_SIZE, openvdb::DoubleMetadata(bed.voxelSize));
+    meta.insertMeta(VERSION, openvdb::StringMetadata(version()));
 
     writeAtomic(path, [&](const std::string& tmp) {
         // Create the file ourselves first: OpenVDB's message would not say why it failed.
@@ -223,7 +223,7 @@ BedVdb readBedVdb(const std::string& path)
     if (meta) {
         for (auto it = meta->beginMeta(); it != meta->endMeta(); ++it) {
             if (!it->second) continue;
-            if (it->first == KEY_VOXEL_SIZE) {
+            if (it->first == VOXEL_SIZE) {
                 const auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(it->second.get());
                 if (!d)
                     throw IoError("cannot read " + path + ": metadata voxel_size has type " +

@@ -2,6 +2,7 @@
 /// @brief `vdbpack info FILE.vdb`: what a bed file holds.
 #include "Commands.h"
 
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <cstdio>
@@ -29,9 +30,9 @@ int run(const std::string& path, bool showBed)
     const BedVdb bed = readBedVdb(path);
     std::printf("%s\n", path.c_str());
     std::printf("  voxel size %.6g mm\n", bed.voxelSize);
-    printGrid<openvdb::Int32Grid>("pellet_id", bed.pelletId);
-    printGrid<openvdb::BoolGrid>("container", bed.container);
-    printGrid<openvdb::FloatGrid>("density", bed.density);
+    printGrid<openvdb::Int32Grid>(vdbkeys::PELLET_ID, bed.pelletId);
+    printGrid<openvdb::BoolGrid>(vdbkeys::CONTAINER, bed.container);
+    printGrid<openvdb::FloatGrid>(vdbkeys::DENSITY, bed.density);
     if (bed.pelletId) {
         std::set<int32_t> ids;
         for (auto it = bed.pelletId->cbeginValueOn(); it; ++it) ids.insert(*it);
@@ -40,7 +41,7 @@ int run(const std::string& path, bool showBed)
     }
     std::printf("  metadata\n");
     for (const auto& [key, value] : bed.metadata) {
-        if ((key == "bed_file" || key == "effective_bed") && !showBed) {
+        if ((key == vdbkeys::BED_FILE || key == vdbkeys::EFFECTIVE_BED) && !showBed) {
             std::printf("    %-28s (%zu characters; --bed prints it)\n", key.c_str(), value.size());
         } else if (value.find('\n') != std::string::npos) {
             std::printf("    %s:\n%s\n", key.c_str(), value.c_str());

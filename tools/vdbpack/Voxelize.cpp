@@ -3,6 +3,7 @@
 /// to a .vdb, printing the shape's and the container's figures.
 #include "Commands.h"
 
+#include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/Error.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
@@ -114,7 +115,7 @@ int run(const VoxelizeOptions& o)
         out.container = buildObstacleGrid(*bed->container, h);
         printContainer(*bed->container, *out.container, h);
     }
-    if (bed) out.metadata["bed_file"] = bed->sourceText;
+    if (bed) out.metadata[vdbkeys::BED_FILE] = bed->sourceText;
     if (!o.output.empty()) {
         writeBedVdb(o.output, out);
         std::fprintf(stderr, "wrote %s\n", o.output.c_str());
