@@ -5,6 +5,8 @@ add_executable(vdbpack_tests
   TestMain.cpp
   shape/AnalyticShapesTest.cpp
   shape/MeshShapeTest.cpp
+  shape/MeshCrossingsTest.cpp
+  shape/MeshVoxelizeTest.cpp
   container/ContainerTest.cpp
   grid/VoxelSetTest.cpp
   io/BedFileTest.cpp

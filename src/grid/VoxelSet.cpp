@@ -160,10 +160,10 @@ PosedColumns::PosedColumns(const Shape& shape, const Pose& pose, double h) : mSh
     mK0 = mCk + int32_t(std::floor((mFrac.z() - r) / h));
     mK1 = mCk + int32_t(std::ceil((mFrac.z() + r) / h));
     mBodyFromWorld = pose.rotation.conjugate().toRotationMatrix();
-    mDirBody = mBodyFromWorld.col(2);
     mR2 = (r + h) * (r + h);
-    mZRel0 = double(mK0 - mCk) * h - mFrac.z();
 }
+
+PosedColumns::~PosedColumns() = default;
 
 void PosedColumns::column(int32_t i, int32_t j, std::vector<Span>& runs) const
 {
@@ -171,9 +171,20 @@ void PosedColumns::column(int32_t i, int32_t j, std::vector<Span>& runs) const
     const double x = double(i - mCi) * mH - mFrac.x();
     const double y = double(j - mCj) * mH - mFrac.y();
     if (x * x + y * y > mR2) return;
-    // Line through the voxel centres of column (i, j), from k0 upwards.
-    const Vec3d originBody = mBodyFromWorld * Vec3d(x, y, mZRel0);
-    mShape.insideRuns(originBody, mDirBody, 0.0, mH, mK1 - mK0 + 1, runs);
+    if (!mColumns) {
+        PosedLattice lattice;
+        lattice.bodyFromWorld = mBodyFromWorld;
+        lattice.h = mH;
+        lattice.frac = mFrac;
+        lattice.a0 = mI0 - mCi;
+        lattice.a1 = mI1 - mCi;
+        lattice.b0 = mJ0 - mCj;
+        lattice.b1 = mJ1 - mCj;
+        lattice.c0 = mK0 - mCk;
+        lattice.n = mK1 - mK0 + 1;
+        mColumns = mShape.latticeColumns(lattice);
+    }
+    mColumns->insideRuns(i - mCi, j - mCj, runs);
     for (Span& s : runs) {
         s.z0 += mK0;
         s.z1 += mK0;

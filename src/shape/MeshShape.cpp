@@ -1,7 +1,11 @@
 /// @file shape/MeshShape.cpp
+/// @brief Mesh pellets (their solid by crossing parity, shape/MeshCrossings.h), and the
+/// level set of shape/MeshLevelSet.h that mesh vessels use.
 #include <vdbpack/shape/MeshShape.h>
 
+#include "shape/MeshCrossings.h"
 #include "shape/MeshLevelSet.h"
+#include "shape/PosedMesh.h"
 
 #include <vdbpack/Error.h>
 #include <vdbpack/shape/TriangleMesh.h>
@@ -15,6 +19,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -192,52 +197,26 @@ MeshLevelSet::MeshLevelSet(const TriangleMesh& mesh, double voxelSize, double ex
 // ---------------------------------------------------------------------------------------
 // MeshShape
 
-namespace {
-
-/// Default level-set resolution: samples across the smallest width ...
-constexpr double DEFAULT_SAMPLES_ACROSS = 64.0;
-/// ... but no finer than this many samples along the largest extent.
-constexpr double DEFAULT_MAX_SAMPLES_ALONG = 1024.0;
-/// Exterior narrow-band half width of the master level set, in voxels (wide, so that
-/// lines skip quickly through the space between the body and its bounding sphere).
-constexpr double EXTERIOR_BAND = 12.0;
-/// Interior half width when the whole interior would be too many voxels.
-constexpr double NARROW_INTERIOR_BAND = 6.0;
-/// The interior is filled with distances when it takes at most this many voxels.
-constexpr double MAX_INTERIOR_VOXELS = 16.0 * 1024 * 1024;
-/// Pellet level sets up to this many voxels (64 MB) are also sampled from a dense copy.
-constexpr size_t MAX_DENSE_VOXELS = size_t(1) << 24;
-
-} // namespace
-
 struct MeshShape::Impl {
     std::string path;
-    size_t triangleCount = 0;
+    uint64_t id = 0;  // names the mesh in the thread's pose cache (latticeColumns())
     MeshProperties props;  // body frame
     Vec3d fileCentroid = Vec3d::Zero();
     Vec3d extent = Vec3d::Zero();
-    double radius = 0, radius2 = 0, minWidth = 0, sampleSize = 0;
-    std::unique_ptr<detail::MeshLevelSet> levelSet;
-
-    Bounds box;  // of the vertices, body frame
-    /// Region outside which nothing is inside: the bounding sphere and box.
-    bool inHull(const Vec3d& p) const
-    {
-        return p.squaredNorm() <= radius2 && p.x() >= box.min.x() && p.x() <= box.max.x() &&
-               p.y() >= box.min.y() && p.y() <= box.max.y() && p.z() >= box.min.z() &&
-               p.z() <= box.max.z();
-    }
+    double radius = 0, radius2 = 0, minWidth = 0;
+    std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses
+    std::unique_ptr<detail::BodyCrossings> body;  // for contains() and insideRuns()
 };
 
-MeshShape::MeshShape(const std::string& path, double unitScale, double sampleSize)
-    : mImpl(std::make_unique<Impl>())
+MeshShape::MeshShape(const std::string& path, double unitScale) : mImpl(std::make_unique<Impl>())
 {
+    static std::atomic<uint64_t> meshes{0};
     Impl& m = *mImpl;
     m.path = path;
+    m.id = ++meshes;
 
     // Read, check and move the mesh to its body frame (COM at the origin).
     TriangleMesh mesh = loadMesh(path, unitScale);
-    m.triangleCount = mesh.triangles.size();
     const MeshProperties fileProps = meshProperties(mesh);
     m.fileCentroid = fileProps.centroid;
     for (Vec3d& p : mesh.points) p -= m.fileCentroid;
@@ -250,8 +229,8 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double sampleSiz
     for (const Vec3d& p : mesh.points) r2 = std::max(r2, p.squaredNorm());
     m.radius = std::sqrt(r2);
     m.radius2 = r2;
-    m.box = mesh.bounds();
-    m.extent = m.box.max - m.box.min;
+    const Bounds box = mesh.bounds();
+    m.extent = box.max - box.min;
     double width = m.extent.minCoeff();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.props.covariance);
     for (int a = 0; a < 3; ++a) {
@@ -266,32 +245,13 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double sampleSiz
     }
     m.minWidth = width;
 
-    // Resolution of the master level set.
-    const double longest = m.extent.maxCoeff();
-    m.sampleSize = sampleSize > 0 ? sampleSize
-                                  : std::max(m.minWidth / DEFAULT_SAMPLES_ACROSS,
-                                             longest / DEFAULT_MAX_SAMPLES_ALONG);
-    const double s = m.sampleSize;
+    m.body = std::make_unique<detail::BodyCrossings>(mesh.points, mesh.triangles, m.radius);
+    m.mesh = std::make_unique<detail::BodyMesh>(std::move(mesh.points), std::move(mesh.triangles), m.radius);
+}
 
-    // Master level set. When affordable, the interior band reaches every interior point
-    // (none is deeper than minWidth / 2), so interior values are true distances, which
-    // lets insideRuns() skip far through the solid.
-    const double fullInterior = std::ceil(0.5 * m.minWidth / s) + 2.0;
-    const double interiorBand = m.props.volume / (s * s * s) <= MAX_INTERIOR_VOXELS
-                                    ? fullInterior
-                                    : std::min(fullInterior, NARROW_INTERIOR_BAND);
-    const double estimate = detail::MeshLevelSet::estimateBandVoxels(
-        m.props.area, s, EXTERIOR_BAND + std::min(interiorBand, NARROW_INTERIOR_BAND));
-    if (!std::isfinite(s) || estimate > detail::MeshLevelSet::MAX_VOXELS) {
-        std::ostringstream msg;
-        msg << "mesh '" << path << "': sample size " << s << " mm is too fine for a surface of "
-            << m.props.area << " mm^2: the level set would need about "
-            << std::llround(estimate / 1e6) << " million voxels (at most "
-            << std::llround(detail::MeshLevelSet::MAX_VOXELS / 1e6) << " million)";
-        throw GeometryError(msg.str());
-    }
-    m.levelSet = std::make_unique<detail::MeshLevelSet>(mesh, s, EXTERIOR_BAND, interiorBand,
-                                                        MAX_DENSE_VOXELS);
+MeshShape::MeshShape(const std::string& path, double unitScale, double /*sampleSize*/)
+    : MeshShape(path, unitScale)
+{
 }
 
 MeshShape::~MeshShape() = default;
@@ -300,10 +260,9 @@ std::string MeshShape::describe() const
 {
     const Impl& m = *mImpl;
     std::ostringstream os;
-    os << "mesh '" << m.path << "': " << m.triangleCount << " triangles, volume "
+    os << "mesh '" << m.path << "': " << m.mesh->triangles.size() << " triangles, volume "
        << m.props.volume << " mm^3, surface " << m.props.area << " mm^2, extent "
-       << m.extent.x() << " x " << m.extent.y() << " x " << m.extent.z()
-       << " mm, level set voxel " << m.sampleSize << " mm";
+       << m.extent.x() << " x " << m.extent.y() << " x " << m.extent.z() << " mm";
     return os.str();
 }
 
@@ -313,11 +272,11 @@ double MeshShape::boundingRadius() const { return mImpl->radius; }
 double MeshShape::minWidth() const { return mImpl->minWidth; }
 const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
-size_t MeshShape::triangleCount() const { return mImpl->triangleCount; }
+size_t MeshShape::triangleCount() const { return mImpl->mesh->triangles.size(); }
 
 bool MeshShape::contains(const Vec3d& p) const
 {
-    return mImpl->inHull(p) && mImpl->levelSet->sdf(p) < 0.0;
+    return p.squaredNorm() <= mImpl->radius2 && mImpl->body->inside(p);
 }
 
 void MeshShape::insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,
@@ -326,61 +285,60 @@ void MeshShape::insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, dou
     const Impl& m = *mImpl;
     if (n <= 0) return;
     auto sample = [&](int k) -> Vec3d { return origin + (t0 + k * dt) * dir; };
-    const size_t first0 = runs.size();
+    auto append = [&, first = runs.size()](int k) {
+        if (runs.size() > first && runs.back().z1 == k - 1) runs.back().z1 = k;
+        else runs.push_back({k, k});
+    };
 
-    if (!(dt > 0.0) || !std::isfinite(dt) || !(dir.squaredNorm() > 0.0)) {
-        // Degenerate line: classify every sample.
-        for (int k = 0; k < n; ++k) {
-            if (!contains(sample(k))) continue;
-            if (runs.size() > first0 && runs.back().z1 == k - 1) runs.back().z1 = k;
-            else runs.push_back({k, k});
-        }
+    // The samples in a slightly larger sphere than the bounding one: the rest are outside.
+    int ka = 0, kb = n - 1;
+    const double a = dir.squaredNorm(), b = origin.dot(dir);
+    const double c = origin.squaredNorm() - m.radius2 * (1.0 + 1e-9);
+    if (dt > 0.0 && std::isfinite(dt) && a > 0.0 && std::isfinite(a)) {
+        const double disc = b * b - a * c;
+        if (!(disc >= 0)) return;
+        const double root = std::sqrt(disc);
+        const double ta = (-b - root) / a, tb = (-b + root) / a;
+        ka = int(std::clamp(std::floor((ta - t0) / dt) - 1.0, 0.0, double(n)));
+        kb = int(std::clamp(std::ceil((tb - t0) / dt) + 1.0, -1.0, double(n - 1)));
+    }
+    if (!(dir.x() == 0.0 && dir.y() == 0.0 && dir.z() != 0.0) || !(dt > 0.0) || !std::isfinite(dt)) {
+        // Any other line: classify every sample.
+        for (int k = ka; k <= kb; ++k)
+            if (contains(sample(k))) append(k);
         return;
     }
 
-    // Samples inside the bounding sphere and box: solve |origin + t dir|^2 = R^2 and the
-    // slabs of the box for t, then settle the ends with the very test contains() uses.
-    const double a = dir.squaredNorm(), b = origin.dot(dir), c = origin.squaredNorm() - m.radius2;
-    const double disc = b * b - a * c;
-    if (!(disc >= 0)) return;
-    const double root = std::sqrt(disc);
-    double ta = (-b - root) / a, tb = (-b + root) / a;
-    for (int axis = 0; axis < 3; ++axis) {
-        const double o = origin[axis], d = dir[axis];
-        const double lo = m.box.min[axis], hi = m.box.max[axis];
-        if (d == 0.0) {
-            if (o < lo || o > hi) return;
-            continue;
+    // A line along body z: its crossings once; a sample is inside when an odd number of
+    // them lie at or below it, as contains() decides. The samples move one way along the
+    // line, and so does the count.
+    thread_local std::vector<double> heights;
+    m.body->crossings(origin.x(), origin.y(), heights);
+    if (heights.empty()) return;
+    const bool up = dir.z() > 0.0;
+    size_t atOrBelow = up ? 0 : heights.size();
+    for (int k = ka; k <= kb; ++k) {
+        const Vec3d p = sample(k);
+        if (up) {
+            while (atOrBelow < heights.size() && heights[atOrBelow] <= p.z()) ++atOrBelow;
+        } else {
+            while (atOrBelow > 0 && heights[atOrBelow - 1] > p.z()) --atOrBelow;
         }
-        const double t1 = (lo - o) / d, t2 = (hi - o) / d;
-        ta = std::max(ta, std::min(t1, t2));
-        tb = std::min(tb, std::max(t1, t2));
+        if (atOrBelow % 2 == 1 && p.squaredNorm() <= m.radius2) append(k);
     }
-    if (!(ta <= tb)) ta = tb = 0.5 * (ta + tb);  // a graze: leave it to the end tests
-    const double kaReal = std::clamp(std::ceil((ta - t0) / dt), 0.0, double(n - 1));
-    const double kbReal = std::clamp(std::floor((tb - t0) / dt), 0.0, double(n - 1));
-    int ka = int(std::min(kaReal, kbReal)), kb = int(std::max(kaReal, kbReal));
-    while (ka > 0 && m.inHull(sample(ka - 1))) --ka;
-    while (ka <= kb && !m.inHull(sample(ka))) ++ka;
-    while (kb < n - 1 && m.inHull(sample(kb + 1))) ++kb;
-    while (kb >= ka && !m.inHull(sample(kb))) --kb;
-    if (ka > kb) return;
+}
 
-    // March: a sample of value v guarantees the sign of the next samples within |v| of
-    // it, divided by the slope bound along the line.
-    detail::MeshLevelSet::Sampler sdf(*m.levelSet);
-    const double slopeDt = m.levelSet->lipschitz().dot(dir.cwiseAbs()) * std::abs(dt);
-    int k = ka;
-    while (k <= kb) {
-        const double v = sdf(sample(k));
-        const int skip = m.levelSet->sameSignRun(v, slopeDt, kb - k);
-        const int kEnd = k + skip;
-        if (v < 0.0) {
-            if (runs.size() > first0 && runs.back().z1 == k - 1) runs.back().z1 = kEnd;
-            else runs.push_back({k, kEnd});
-        }
-        k = kEnd + 1;
+std::unique_ptr<LatticeColumns> MeshShape::latticeColumns(const PosedLattice& lattice) const
+{
+    // The engine asks for a pose twice in a row (remembered blockers, then the trial):
+    // keep this thread's last pose, and start it afresh in place when no columns use it.
+    const Impl& m = *mImpl;
+    thread_local std::shared_ptr<detail::PosedMesh> last;
+    if (!last || !last->matches(m.id, lattice)) {
+        if (!last || last.use_count() > 1) last = std::make_shared<detail::PosedMesh>();
+        last->build(*m.mesh, lattice, m.id);
     }
+    return std::make_unique<detail::PosedMeshColumns>(last);
 }
 
 } // namespace vdbpack

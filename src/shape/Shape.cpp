@@ -12,6 +12,36 @@ double Shape::envelopeVolume() const
     return outer ? outer->volume() : volume();
 }
 
+namespace {
+
+/// The default columns of a pose: insideRuns() along each lattice line in the body frame.
+class SampledColumns final : public LatticeColumns {
+public:
+    SampledColumns(const Shape& shape, const PosedLattice& lattice)
+        : mShape(shape), mLattice(lattice), mDirBody(lattice.bodyFromWorld.col(2)), mZ0(lattice.z(lattice.c0))
+    {
+    }
+
+    void insideRuns(int32_t a, int32_t b, std::vector<Span>& runs) override
+    {
+        const Vec3d originBody = mLattice.bodyFromWorld * Vec3d(mLattice.x(a), mLattice.y(b), mZ0);
+        mShape.insideRuns(originBody, mDirBody, 0.0, mLattice.h, mLattice.n, runs);
+    }
+
+private:
+    const Shape& mShape;
+    PosedLattice mLattice;
+    Vec3d mDirBody;
+    double mZ0;
+};
+
+} // namespace
+
+std::unique_ptr<LatticeColumns> Shape::latticeColumns(const PosedLattice& lattice) const
+{
+    return std::make_unique<SampledColumns>(*this, lattice);
+}
+
 double Shape::dpv() const { return std::cbrt(6.0 * volume() / M_PI); }
 
 double Shape::dps() const { return 6.0 * volume() / surfaceArea(); }

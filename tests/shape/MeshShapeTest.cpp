@@ -604,13 +604,6 @@ TEST(MeshShape, ContainsIsThreadSafe)
     EXPECT_EQ(serial, parallel);
 }
 
-TEST(MeshShape, RefusesASampleSizeTooFine)
-{
-    TempDir dir("fine");
-    writeStl(dir.file("cyl.stl"), makeCylinderMesh(5, 5, 32), true);
-    EXPECT_THROW(MeshShape(dir.file("cyl.stl"), 1.0, 1e-4), GeometryError);
-}
-
 // ---------------------------------------------------------------------------------------
 // Mesh vessels
 

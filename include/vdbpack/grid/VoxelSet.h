@@ -11,11 +11,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <vector>
 
 namespace vdbpack {
 
 class Shape;
+class LatticeColumns;
 
 class VoxelSet {
 public:
@@ -79,9 +81,14 @@ private:
 /// The columns of @a shape at @a pose on the lattice of edge @a voxelSize, computed one
 /// at a time exactly as voxelize() computes them (voxelize() uses this class), so that a
 /// single voxel of a posed body can be tested without voxelising the rest.
+/// The shape's Shape::latticeColumns() for the pose is made at the first column asked
+/// for and kept: a PosedColumns is a per-call object, for the thread that made it.
 class PosedColumns {
 public:
     PosedColumns(const Shape& shape, const Pose& pose, double voxelSize);
+    ~PosedColumns();
+    PosedColumns(const PosedColumns&) = delete;
+    PosedColumns& operator=(const PosedColumns&) = delete;
 
     /// Index box of the columns that can hold voxels.
     int32_t i0() const { return mI0; }
@@ -99,9 +106,10 @@ private:
     const Shape& mShape;
     double mH;
     int32_t mCi, mCj, mCk, mI0, mI1, mJ0, mJ1, mK0, mK1;
-    Vec3d mFrac, mDirBody;
+    Vec3d mFrac;
     Eigen::Matrix3d mBodyFromWorld;
-    double mR2, mZRel0;
+    double mR2;
+    mutable std::unique_ptr<LatticeColumns> mColumns;  // made at the first column()
 };
 
 /// Voxelise @a shape at @a pose on the lattice of edge @a voxelSize (mm): the set of

@@ -4,19 +4,22 @@
 ///
 /// Volume, surface and centre of mass come from the mesh itself (divergence theorem).
 /// The body frame is the mesh's own frame translated so that the COM is at the origin
-/// (no rotation is applied). The master representation is an OpenVDB level set (signed
-/// distance, mm) built once with the mesh-to-volume tools at construction: 12 voxels
-/// wide outside the surface and filling the whole interior (6 voxels inside when the
-/// interior would exceed 16 M voxels); every pose samples it.
-/// The solid is {p : |p| <= boundingRadius(), p in the vertices' box, and the
-/// trilinearly interpolated distance at p < 0}; contains() and insideRuns() evaluate
-/// exactly this, so they agree sample by sample. The interpolated surface follows the
-/// mesh to a small fraction of a level-set voxel on flat and gently curved parts and
-/// rounds sharp edges over about one voxel.
+/// (no rotation is applied).
+/// The solid is the mesh's own polyhedron, by crossing parity: a point is inside when the
+/// line through it along z (body z for contains() and insideRuns(), world z for the
+/// voxeliser) crosses the mesh an odd number of times at or below it. The crossings are
+/// decided exactly (x and y in a fixed point as fine as a double, 128-bit edge tests,
+/// shape/MeshCrossings.h); a line through an edge or a vertex is decided as a line moved
+/// by an infinitesimal amount, so that it always crosses a closed mesh an even number of
+/// times, and a point on a face is inside on one side of the face only (e.g. the lattice
+/// points of an axis-aligned box [lo, hi] are those in [lo, hi) along x and y).
+/// contains() and insideRuns() agree sample by sample; the voxeliser (latticeColumns())
+/// decides each pose in its own frame, so it agrees with contains() except for points
+/// within rounding (about 1e-15 of the pellet's size) of the surface.
 /// Precondition: the mesh is closed (every edge shared by exactly two triangles) and
 /// consistently oriented; open meshes are refused with a MeshError.
 /// Thread safety: immutable after construction; every method may be called from any
-/// thread at the same time.
+/// thread at the same time (latticeColumns() keeps the last pose per thread).
 #pragma once
 
 #include <vdbpack/shape/Shape.h>
@@ -28,17 +31,16 @@ namespace vdbpack {
 
 class MeshShape final : public Shape {
 public:
-    /// Read and check a mesh file and build its level set.
-    /// @param path        mesh file (anything assimp reads)
-    /// @param unitScale   multiplies the file's coordinates to give mm (e.g. 1000 for m)
-    /// @param sampleSize  voxel size (mm) of the master level set; <= 0 picks
-    ///                    max(minWidth / 64, largest extent / 1024). Sample the shape at
-    ///                    voxel sizes >= this.
+    /// Read and check a mesh file.
+    /// @param path       mesh file (anything assimp reads)
+    /// @param unitScale  multiplies the file's coordinates to give mm (e.g. 1000 for m)
     /// @throws MeshError naming the file when it is missing, unreadable, empty, not
-    ///         closed, inconsistently oriented or has (near) zero volume;
-    ///         GeometryError when @a sampleSize is so fine that the level set would
-    ///         need more than 64 M voxels
-    explicit MeshShape(const std::string& path, double unitScale = 1.0, double sampleSize = 0);
+    ///         closed, inconsistently oriented or has (near) zero volume
+    explicit MeshShape(const std::string& path, double unitScale = 1.0);
+    /// As MeshShape(path, unitScale). @a sampleSize sized the level set that was the
+    /// solid before crossing parity, and has no effect.
+    [[deprecated("the sample size has no effect: the solid is the mesh itself; call MeshShape(path, unitScale)")]]
+    MeshShape(const std::string& path, double unitScale, double sampleSize);
     ~MeshShape() override;
 
     std::string kind() const override { return "mesh"; }
@@ -54,6 +56,11 @@ public:
     bool contains(const Vec3d& p) const override;
     void insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,
                     std::vector<Span>& runs) const override;
+    /// The mesh at a pose, decided column by column, each part when first needed: the
+    /// first few columns alone from the triangles near their lines, then strip by strip,
+    /// each triangle stepped over the columns of its box once (shape/PosedMesh.h). The
+    /// last pose of each thread is kept for the next call with the same lattice.
+    std::unique_ptr<LatticeColumns> latticeColumns(const PosedLattice& lattice) const override;
 
     /// @return the file the mesh came from
     const std::string& path() const;
