@@ -3,17 +3,17 @@
 /// with the exact crossings of shape/MeshCrossings.h (MeshShape::latticeColumns()).
 ///
 /// The pose's frame has the world axes and the COM at the origin; x and y are in fixed
-/// point of the lattice, 2^k units per voxel, column a at a 2^k - fx. Nothing is worked
-/// out before it is needed, because the engine's rotation trials mostly end after a few
-/// columns, or at one remembered voxel: a vertex or a triangle is turned into the pose's
-/// frame when a column first needs it; the first few columns asked for are decided
-/// alone, each from the triangles near its line (TriangleTree); after them, or at the
-/// second column of a strip (one a, every b), clusters of nearby triangles are binned by
-/// the first strip their bounding spheres reach, and a strip is decided when first
-/// needed: each triangle of the clusters binned at that strip or before it, not yet done,
-/// is stepped over the columns of its box, its edge values changing by exact integers
-/// from one column to the next, and its crossings kept by strip. Both ways decide a column with the same integers and the
-/// same heights, bit for bit.
+/// point of the lattice, 2^k units per voxel, column a at a 2^k - fx. Two ways to decide
+/// a column, which give the same integers and the same heights, bit for bit:
+/// - alone, from the triangles near its line (TriangleTree), each turned into the pose's
+///   frame with its vertices when first needed: for the few voxels the engine asks about
+///   first (remembered blockers), which often end a rotation trial;
+/// - with the whole pose, once: every vertex turned, then every triangle stepped over the
+///   column centres of its box, its edge values changing by exact integers from one
+///   column to the next, and the heights sorted by column. A trial that voxelises the
+///   pose mostly runs to its end (the free rotations) or far into it.
+/// The first columns asked for are decided alone, up to a few, as long as no two of them
+/// share a strip (one a, every b); any other column decides the whole pose.
 /// A PosedMesh fills itself in as it is asked: use it on one thread. The BodyMesh it was
 /// built from must outlive it.
 #pragma once
@@ -32,20 +32,13 @@ namespace vdbpack::detail {
 
 /// A mesh pellet in its body frame (COM at the origin): what its poses are made from.
 struct BodyMesh {
-    std::vector<Vec3d> points;   ///< vertices (mm)
-    Triangles triangles;         ///< a closed mesh on the points
-    double radius;               ///< largest distance of a vertex from the origin (mm)
-    TriangleTree tree;           ///< the triangles' boxes
-    /// Groups of nearby triangles (about as many as fit a strip or two), binned by strip
-    /// as wholes.
-    std::vector<TriangleTree::Cluster> clusters;
-
-    /// Triangles per cluster at most.
-    static constexpr uint32_t CLUSTER = 8;
+    std::vector<Vec3d> points;  ///< vertices (mm)
+    Triangles triangles;        ///< a closed mesh on the points
+    double radius;              ///< largest distance of a vertex from the origin (mm)
+    TriangleTree tree;          ///< the triangles' boxes
 
     BodyMesh(std::vector<Vec3d> p, Triangles t, double r)
-        : points(std::move(p)), triangles(std::move(t)), radius(r), tree(points, triangles),
-          clusters(tree.clusters(CLUSTER))
+        : points(std::move(p)), triangles(std::move(t)), radius(r), tree(points, triangles)
     {
     }
 };
@@ -67,10 +60,21 @@ public:
     void crossings(int32_t a, int32_t b, const double*& first, const double*& last);
     /// The same heights, always from the column's own line (for the tests).
     void lineCrossings(int32_t a, int32_t b, std::vector<double>& out);
-    /// The same heights, always from the column's strip (for the tests).
-    void stripCrossings(int32_t a, int32_t b, const double*& first, const double*& last);
+    /// The same heights, always from the whole pose (for the tests).
+    void poseCrossings(int32_t a, int32_t b, const double*& first, const double*& last);
 
 private:
+    /// Columns decided alone at most.
+    static constexpr int MAX_ALONE = 4;
+    /// A triangle in the pose's frame and the columns of its box.
+    struct Posed {
+        FlatTriangle f;
+        int32_t a0, a1, b0, b1;
+    };
+    /// Set @a q from the triangle's vertices in the pose's frame.
+    /// @return false when no column can cross it (seen edge-on, or no column centre in
+    ///         its box)
+    bool place(const int64_t* x, const int64_t* y, const double* z, Posed& q) const;
     /// The height of triangle @a f's plane at column b = b0 + @a steps of the row at
     /// @a X, found as sweep() finds it: from the row's first column (at @a Y0), one step
     /// of gy 2^k per column; kept within the triangle's z range.
@@ -81,31 +85,21 @@ private:
         for (int32_t s = 0; s < steps; ++s) z += zStep;
         return std::min(std::max(z, f.zMin), f.zMax);
     }
-    /// Columns decided alone at most, before the strips are binned.
-    static constexpr int MAX_ALONE = 4;
-    /// A triangle in the pose's frame and the columns of its box.
-    struct Posed {
-        FlatTriangle f;
-        int32_t a0, a1, b0, b1;
-    };
-    /// @return triangle @a t in the pose's frame, or null when no column can cross it
-    ///         (seen edge-on, or no column centre in its box)
-    const Posed* triangle(uint32_t t)
+    /// Turn vertex @a p into the pose's frame.
+    void turnVertex(uint32_t p)
     {
-        if (mPosedState[t] == 0) turn(t);
-        return mPosedState[t] == 1 ? &mPosed[t] : nullptr;
+        const Vec3d w = mWorldFromBody * mMesh->points[p];
+        mX[p] = toFixed(w.x() * mScale);
+        mY[p] = toFixed(w.y() * mScale);
+        mZ[p] = w.z();
     }
-    /// Turn triangle @a t (and its vertices, before bin() has turned them all) into the
-    /// pose's frame.
-    void turn(uint32_t t);
-    /// Turn every vertex, and bin every cluster of triangles by a strip at or before the
-    /// first whose column centres its triangles' boxes reach.
-    void bin();
-    /// Write the crossings of triangle @a q with every column of its box into the strips.
+    /// @return triangle @a t in the pose's frame (turned with its vertices when first
+    ///         asked for), or null when no column can cross it
+    const Posed* triangle(uint32_t t);
+    /// Write the crossings of triangle @a q with every column of its box into mHits.
     void sweep(const Posed& q);
-    /// Find the crossings of strip @a a: sweep the triangles of every cluster binned at
-    /// @a a or before it, if not done yet. @return its first entry in mColumnStart
-    int32_t raster(int32_t a);
+    /// Decide every column: every vertex, every triangle swept, the heights by column.
+    void sweepAll();
 
     uint64_t mId = 0;
     bool mBuilt = false;
@@ -115,24 +109,23 @@ private:
     double mScale = 1;  // units per mm
     int mShift = 0;
     int64_t mFx = 0, mFy = 0;
+    size_t mNb = 0;      // columns along b
     double mMargin = 0;  // of the tree's queries (mm): far beyond every rounding
-    std::vector<int64_t> mX, mY;      // vertices in the pose's frame (units; mm for z)
+    std::vector<int64_t> mX, mY;  // vertices in the pose's frame (units; mm for z)
     std::vector<double> mZ;
+    // Columns decided alone.
     std::vector<uint8_t> mVertexDone;
-    std::vector<Posed> mPosed;        // triangles, mPosedState 1 (crossable) or 2 (not);
+    std::vector<Posed> mPosed;         // triangles, mPosedState 1 (crossable) or 2 (not);
     std::vector<uint8_t> mPosedState;  // 0: not turned yet
-    bool mBinned = false;
-    std::vector<int32_t> mFirstStrip;       // per cluster, or -1 when it reaches none
-    std::vector<uint32_t> mBinStart, mBin;  // clusters binned at strip s: mBin[mBinStart[s] ..]
-    size_t mSwept = 0;                      // strips whose triangles have been swept
-    std::vector<std::vector<std::pair<int32_t, double>>> mStripHits;  // per strip (b, height),
-    std::vector<size_t> mStripHitCount;     // unsorted: the first count (the sizes only grow)
-    std::vector<int32_t> mStripAt;     // per strip: its first entry in mColumnStart, or -1
-    std::vector<uint8_t> mStripAsked;  // per strip: a column was asked for alone
+    std::vector<uint8_t> mStripAsked;  // per strip: a column was decided alone
     int mAlone = 0;                    // columns decided alone
-    std::vector<uint32_t> mColumnStart;  // per decided strip, nb + 1 offsets into mHeights
+    std::vector<double> mLine;         // the heights of the last of them
+    // The whole pose.
+    bool mSwept = false;
+    std::vector<std::pair<uint32_t, double>> mHits;  // (column, height), unsorted: the first
+    size_t mHitCount = 0;                             // mHitCount (the size only grows)
+    std::vector<uint32_t> mStart;  // heights of column c: mHeights[mStart[c] .. mStart[c + 1])
     std::vector<double> mHeights;
-    std::vector<double> mLine;  // the heights of a column decided alone
 };
 
 /// The LatticeColumns of a PosedMesh: each column's crossings turned into runs of samples.
@@ -175,51 +168,50 @@ inline void PosedMesh::build(const BodyMesh& mesh, const PosedLattice& lattice, 
     mScale = std::ldexp(1.0, k) / lattice.h;
     mFx = toFixed(lattice.frac.x() * mScale);
     mFy = toFixed(lattice.frac.y() * mScale);
+    mNb = size_t(std::max(lattice.b1 - lattice.b0 + 1, 0));
     mMargin = 1e-6 * lattice.h;
     mWorldFromBody = lattice.bodyFromWorld.transpose();
 
-    const size_t strips = size_t(std::max(lattice.a1 - lattice.a0 + 1, 0));
     mX.resize(mesh.points.size());
     mY.resize(mesh.points.size());
     mZ.resize(mesh.points.size());
     mVertexDone.assign(mesh.points.size(), 0);
     mPosed.resize(mesh.triangles.size());
     mPosedState.assign(mesh.triangles.size(), 0);
-    mBinned = false;
-    mStripHitCount.assign(strips, 0);
-    mStripAt.assign(strips, -1);
-    mStripAsked.assign(strips, 0);
+    mStripAsked.assign(size_t(std::max(lattice.a1 - lattice.a0 + 1, 0)), 0);
     mAlone = 0;
-    mColumnStart.clear();
-    mHeights.clear();
+    mSwept = false;
     mBuilt = true;
 }
 
-inline void PosedMesh::turn(uint32_t t)
+inline bool PosedMesh::place(const int64_t* x, const int64_t* y, const double* z, Posed& q) const
 {
-    const auto& v = mMesh->triangles[t];
-    int64_t x[3], y[3];
-    double z[3];
-    for (int i = 0; i < 3; ++i) {
-        const uint32_t p = v[size_t(i)];
-        if (!mBinned && !mVertexDone[p]) {
-            const Vec3d w = mWorldFromBody * mMesh->points[p];
-            mX[p] = toFixed(w.x() * mScale);
-            mY[p] = toFixed(w.y() * mScale);
-            mZ[p] = w.z();
-            mVertexDone[p] = 1;
-        }
-        x[i] = mX[p], y[i] = mY[p], z[i] = mZ[p];
-    }
     // The columns whose centres lie in the box: X_a = a 2^k - fx in [xMin, xMax].
     const PosedLattice& l = mLattice;
-    Posed& q = mPosed[t];
     q.a0 = int32_t(std::max<int64_t>(ceilShift(min3(x[0], x[1], x[2]) + mFx, mShift), l.a0));
     q.a1 = int32_t(std::min<int64_t>(floorShift(max3(x[0], x[1], x[2]) + mFx, mShift), l.a1));
     q.b0 = int32_t(std::max<int64_t>(ceilShift(min3(y[0], y[1], y[2]) + mFy, mShift), l.b0));
     q.b1 = int32_t(std::min<int64_t>(floorShift(max3(y[0], y[1], y[2]) + mFy, mShift), l.b1));
-    const bool reaches = q.a0 <= q.a1 && q.b0 <= q.b1;
-    mPosedState[t] = reaches && q.f.set(x, y, z) ? 1 : 2;
+    return q.a0 <= q.a1 && q.b0 <= q.b1 && q.f.set(x, y, z);
+}
+
+inline const PosedMesh::Posed* PosedMesh::triangle(uint32_t t)
+{
+    if (mPosedState[t] == 0) {
+        const auto& v = mMesh->triangles[t];
+        int64_t x[3], y[3];
+        double z[3];
+        for (int i = 0; i < 3; ++i) {
+            const uint32_t p = v[size_t(i)];
+            if (!mVertexDone[p]) {
+                turnVertex(p);
+                mVertexDone[p] = 1;
+            }
+            x[i] = mX[p], y[i] = mY[p], z[i] = mZ[p];
+        }
+        mPosedState[t] = place(x, y, z, mPosed[t]) ? 1 : 2;
+    }
+    return mPosedState[t] == 1 ? &mPosed[t] : nullptr;
 }
 
 inline void PosedMesh::lineCrossings(int32_t a, int32_t b, std::vector<double>& out)
@@ -241,58 +233,19 @@ inline void PosedMesh::lineCrossings(int32_t a, int32_t b, std::vector<double>& 
     assert(out.size() % 2 == 0 && "a line crosses a closed mesh an even number of times");
 }
 
-inline void PosedMesh::bin()
-{
-    // Every vertex (a tight loop: cheaper than turning them one by one as the triangles
-    // need them), then every cluster by a strip at or before the first one its triangles
-    // reach: that of the lowest x of its bounding sphere (counting sort).
-    const PosedLattice& l = mLattice;
-    const BodyMesh& m = *mMesh;
-    for (size_t p = 0; p < m.points.size(); ++p) {
-        if (mVertexDone[p]) continue;
-        const Vec3d w = mWorldFromBody * m.points[p];
-        mX[p] = toFixed(w.x() * mScale);
-        mY[p] = toFixed(w.y() * mScale);
-        mZ[p] = w.z();
-        mVertexDone[p] = 1;
-    }
-    const size_t strips = mStripAt.size(), count = m.clusters.size();
-    const Vec3d n = mWorldFromBody.row(0).transpose();  // the pose's x in the body frame
-    const double shift = l.frac.x() - mMargin, inv = 1.0 / l.h;
-    mFirstStrip.resize(count);
-    mBinStart.assign(strips + 1, 0);
-    for (size_t c = 0; c < count; ++c) {
-        // x_a = a h - frac.x >= x - radius for every a from this one on (truncated, less
-        // one: at or below the floor).
-        const TriangleTree::Cluster& cluster = m.clusters[c];
-        const double a = double(int64_t((n.dot(cluster.centre) - cluster.radius + shift) * inv)) - 1.0;
-        const double s = std::max(a - double(l.a0), 0.0);
-        mFirstStrip[c] = s < double(strips) ? int32_t(s) : -1;
-        if (mFirstStrip[c] >= 0) ++mBinStart[size_t(mFirstStrip[c]) + 1];
-    }
-    for (size_t s = 1; s <= strips; ++s) mBinStart[s] += mBinStart[s - 1];
-    mBin.resize(mBinStart.back());
-    for (size_t c = 0; c < count; ++c)
-        if (mFirstStrip[c] >= 0) mBin[mBinStart[size_t(mFirstStrip[c])]++] = uint32_t(c);
-    for (size_t s = strips; s > 0; --s) mBinStart[s] = mBinStart[s - 1];
-    mBinStart[0] = 0;
-    if (mStripHits.size() < strips) mStripHits.resize(strips);
-    mSwept = 0;
-    mBinned = true;
-}
-
 inline void PosedMesh::sweep(const Posed& q)
 {
-    // Step the triangle over the column centres of its box. Edge value e_i grows by
-    // dx_i S from b to b + 1 and by -dy_i S from a to a + 1; g_i = e_i + tieLeft_i - 1 is
-    // >= 0 exactly when the column passes left of edge i (as FlatTriangle::covers()
-    // decides), so the column crosses the triangle when no g_i has its sign bit (that of
-    // its high word) set. Without branches: every step writes a crossing into its strip,
-    // and the strip's count moves on past the ones that cross.
+    // Edge value e_i grows by dx_i S from b to b + 1 and by -dy_i S from a to a + 1;
+    // g_i = e_i + tieLeft_i - 1 is >= 0 exactly when the column passes left of edge i (as
+    // FlatTriangle::covers() decides), so the column crosses the triangle when no g_i has
+    // its sign bit (that of its high word) set. Without branches: every step writes a
+    // crossing, and the count moves on past the ones that cross.
     const PosedLattice& l = mLattice;
     const FlatTriangle& f = q.f;
     const int64_t S = int64_t(1) << mShift;
     const int64_t X0 = int64_t(q.a0) * S - mFx, Y0 = int64_t(q.b0) * S - mFy;
+    const size_t most = mHitCount + size_t(q.a1 - q.a0 + 1) * size_t(q.b1 - q.b0 + 1);
+    if (mHits.size() < most) mHits.resize(2 * most);
     Wide row[3], stepA[3], stepB[3];
     for (int i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1;
@@ -301,79 +254,66 @@ inline void PosedMesh::sweep(const Posed& q)
         stepB[i] = Wide(f.x[j] - f.x[i]) * S;
     }
     const double zStep = f.gy * double(S);
-    const size_t columns = size_t(q.b1 - q.b0 + 1);
     int64_t X = X0;
     for (int32_t a = q.a0; a <= q.a1; ++a, X += S) {
-        const size_t s = size_t(a - l.a0);
-        std::vector<std::pair<int32_t, double>>& hits = mStripHits[s];
-        size_t& n = mStripHitCount[s];
-        if (n + columns > hits.size()) hits.resize(2 * (n + columns));
         Wide g[3] = {row[0], row[1], row[2]};
         double z = f.plane(X, Y0);  // stepped as rowHeight() steps it
-        for (int32_t b = q.b0; b <= q.b1; ++b, z += zStep) {
+        uint32_t column = uint32_t(size_t(a - l.a0) * mNb + size_t(q.b0 - l.b0));
+        for (int32_t b = q.b0; b <= q.b1; ++b, ++column, z += zStep) {
             const int64_t signs = int64_t(g[0] >> 64) | int64_t(g[1] >> 64) | int64_t(g[2] >> 64);
-            hits[n] = {b, std::min(std::max(z, f.zMin), f.zMax)};
-            n += signs >= 0;
+            mHits[mHitCount] = {column, std::min(std::max(z, f.zMin), f.zMax)};
+            mHitCount += signs >= 0;
             for (int i = 0; i < 3; ++i) g[i] += stepB[i];
         }
         for (int i = 0; i < 3; ++i) row[i] += stepA[i];
     }
 }
 
-inline int32_t PosedMesh::raster(int32_t a)
+inline void PosedMesh::sweepAll()
 {
-    if (!mBinned) bin();
-    const PosedLattice& l = mLattice;
-    const size_t s = size_t(a - l.a0);
-    // Every cluster binned at this strip or one before: all of this strip's triangles.
-    const std::vector<uint32_t>& order = mMesh->tree.order();
-    for (; mSwept <= s; ++mSwept)
-        for (size_t n = mBinStart[mSwept]; n < mBinStart[mSwept + 1]; ++n) {
-            const TriangleTree::Cluster& cluster = mMesh->clusters[mBin[n]];
-            for (uint32_t k = cluster.first; k < cluster.first + cluster.count; ++k)
-                if (const Posed* q = triangle(order[k])) sweep(*q);
-        }
-
-    // The heights by column b (counting sort), each column's in increasing order.
-    const std::vector<std::pair<int32_t, double>>& hits = mStripHits[s];
-    const size_t count = mStripHitCount[s];
-    const size_t nb = size_t(std::max(l.b1 - l.b0 + 1, 0));
-    const size_t at = mColumnStart.size(), base = mHeights.size();
-    mColumnStart.resize(at + nb + 1);
-    uint32_t* start = mColumnStart.data() + at;
-    std::fill(start, start + nb + 1, 0u);
-    for (size_t h = 0; h < count; ++h) ++start[size_t(hits[h].first - l.b0) + 1];
-    start[0] = uint32_t(base);
-    for (size_t c = 1; c <= nb; ++c) start[c] += start[c - 1];
-    mHeights.resize(base + count);
-    for (size_t h = 0; h < count; ++h) mHeights[start[size_t(hits[h].first - l.b0)]++] = hits[h].second;
-    for (size_t c = nb; c > 0; --c) start[c] = start[c - 1];
-    start[0] = uint32_t(base);
-    for (size_t c = 0; c < nb; ++c) {
-        double* first = mHeights.data() + start[c];
-        double* last = mHeights.data() + start[c + 1];
-        for (double* p = first + 1; p < last; ++p)  // insertion sort: a few heights each
-            for (double* q = p; q > first && q[-1] > q[0]; --q) std::swap(q[-1], q[0]);
+    // Every vertex in a tight loop, then every triangle placed and swept (the triangles
+    // placed for columns decided alone are placed again, to the same values).
+    const BodyMesh& m = *mMesh;
+    for (uint32_t p = 0; p < uint32_t(m.points.size()); ++p) turnVertex(p);
+    std::fill(mVertexDone.begin(), mVertexDone.end(), uint8_t(1));
+    mHitCount = 0;
+    Posed q;
+    for (const auto& v : m.triangles) {
+        const int64_t x[3] = {mX[v[0]], mX[v[1]], mX[v[2]]}, y[3] = {mY[v[0]], mY[v[1]], mY[v[2]]};
+        const double z[3] = {mZ[v[0]], mZ[v[1]], mZ[v[2]]};
+        if (place(x, y, z, q)) sweep(q);
     }
-    mStripAt[s] = int32_t(at);
-    return int32_t(at);
+
+    // The heights by column (counting sort), each column's in increasing order.
+    const size_t columns = size_t(std::max(mLattice.a1 - mLattice.a0 + 1, 0)) * mNb;
+    mStart.assign(columns + 1, 0);
+    for (size_t h = 0; h < mHitCount; ++h) ++mStart[mHits[h].first + 1];
+    for (size_t c = 1; c <= columns; ++c) mStart[c] += mStart[c - 1];
+    mHeights.resize(mHitCount);
+    for (size_t h = 0; h < mHitCount; ++h) mHeights[mStart[mHits[h].first]++] = mHits[h].second;
+    for (size_t c = columns; c > 0; --c) mStart[c] = mStart[c - 1];
+    mStart[0] = 0;
+    for (size_t c = 0; c < columns; ++c) {
+        double* first = mHeights.data() + mStart[c];
+        double* last = mHeights.data() + mStart[c + 1];
+        for (double* p = first + 1; p < last; ++p)  // insertion sort: a few heights each
+            for (double* r = p; r > first && r[-1] > r[0]; --r) std::swap(r[-1], r[0]);
+    }
+    mSwept = true;
 }
 
-inline void PosedMesh::stripCrossings(int32_t a, int32_t b, const double*& first, const double*& last)
+inline void PosedMesh::poseCrossings(int32_t a, int32_t b, const double*& first, const double*& last)
 {
-    int32_t at = mStripAt[size_t(a - mLattice.a0)];
-    if (at < 0) at = raster(a);
-    const size_t c = size_t(at) + size_t(b - mLattice.b0);
-    first = mHeights.data() + mColumnStart[c];
-    last = mHeights.data() + mColumnStart[c + 1];
+    if (!mSwept) sweepAll();
+    const size_t c = size_t(a - mLattice.a0) * mNb + size_t(b - mLattice.b0);
+    first = mHeights.data() + mStart[c];
+    last = mHeights.data() + mStart[c + 1];
 }
 
 inline void PosedMesh::crossings(int32_t a, int32_t b, const double*& first, const double*& last)
 {
-    // A few columns alone (remembered blockers), then by strips (a trial's scan): the
-    // second column of a strip, or the fifth column in all, bins the strips.
     const size_t s = size_t(a - mLattice.a0);
-    if (!mBinned && !mStripAsked[s] && mAlone < MAX_ALONE) {
+    if (!mSwept && !mStripAsked[s] && mAlone < MAX_ALONE) {
         mStripAsked[s] = 1;
         ++mAlone;
         lineCrossings(a, b, mLine);
@@ -381,7 +321,7 @@ inline void PosedMesh::crossings(int32_t a, int32_t b, const double*& first, con
         last = first + mLine.size();
         return;
     }
-    stripCrossings(a, b, first, last);
+    poseCrossings(a, b, first, last);
 }
 
 // ---------------------------------------------------------------------------------------

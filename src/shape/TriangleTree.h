@@ -1,7 +1,6 @@
 /// @file shape/TriangleTree.h
 /// @brief Private: the boxes of a mesh's triangles in a binary tree, to find the
-/// triangles near a line without looking at every one, and groups of nearby triangles
-/// (PosedMesh).
+/// triangles near a line without looking at every one (PosedMesh).
 ///
 /// Built once in the mesh's own frame: each leaf holds a few triangles, each node the
 /// box of its triangles' boxes, split at the median along the longest axis; a leaf's
@@ -26,17 +25,6 @@ public:
     /// @param points     vertices (mm)
     /// @param triangles  vertex indices into @a points
     TriangleTree(const std::vector<Vec3d>& points, const std::vector<std::array<uint32_t, 3>>& triangles);
-
-    /// A group of nearby triangles: a subtree of at most a given number of them.
-    struct Cluster {
-        Vec3d centre;           ///< of the subtree's box (mm)
-        double radius;          ///< half the box's diagonal (mm)
-        uint32_t first, count;  ///< its triangles: order()[first .. first + count)
-    };
-    /// @return the largest subtrees of at most @a most triangles, covering every triangle
-    std::vector<Cluster> clusters(uint32_t most) const;
-    /// @return the triangle indices, subtree by subtree
-    const std::vector<uint32_t>& order() const { return mOrder; }
 
     /// Call f(t) for every triangle t whose box comes within @a margin (mm) of the segment
     /// of the line o + s u (u a unit vector) with s0 - reach <= s <= s0 + reach.
@@ -94,37 +82,6 @@ private:
     std::vector<uint32_t> mOrder;       // triangle indices, leaf by leaf
     std::vector<Vec3d> mCentre, mHalf;  // their boxes, in the same order
 };
-
-inline std::vector<TriangleTree::Cluster> TriangleTree::clusters(uint32_t most) const
-{
-    // A node's triangles are contiguous in mOrder: [first leaf's first, last leaf's end).
-    std::vector<Cluster> out;
-    if (mNodes.empty()) return out;
-    std::vector<uint32_t> firstOf(mNodes.size()), countOf(mNodes.size());
-    for (size_t k = mNodes.size(); k-- > 0;) {  // children come after their parents
-        const Node& node = mNodes[k];
-        if (node.count > 0) {
-            firstOf[k] = node.first;
-            countOf[k] = node.count;
-        } else {
-            firstOf[k] = firstOf[node.first];
-            countOf[k] = countOf[node.first] + countOf[node.first + 1];
-        }
-    }
-    std::vector<uint32_t> stack{0};
-    while (!stack.empty()) {
-        const uint32_t k = stack.back();
-        stack.pop_back();
-        const Node& node = mNodes[k];
-        if (countOf[k] <= most || node.count > 0) {
-            out.push_back({node.centre, node.half.norm(), firstOf[k], countOf[k]});
-        } else {
-            stack.push_back(node.first);
-            stack.push_back(node.first + 1);
-        }
-    }
-    return out;
-}
 
 inline TriangleTree::TriangleTree(const std::vector<Vec3d>& points,
                                   const std::vector<std::array<uint32_t, 3>>& triangles)

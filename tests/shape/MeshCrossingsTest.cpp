@@ -2,7 +2,7 @@
 /// @brief The exact crossings of lines along z with closed meshes (src/shape/MeshCrossings.h,
 /// src/shape/PosedMesh.h): even counts through every vertex and edge, the tie rule on the
 /// faces, edges and vertices of an axis-aligned box and an octahedron, the posed lattice
-/// against the body frame, and a column decided alone against its strip.
+/// against the body frame, and a column decided alone against the whole pose.
 #include "shape/MeshCrossings.h"
 #include "shape/MeshTestUtil.h"
 #include "shape/PosedMesh.h"
@@ -149,17 +149,17 @@ TEST(MeshCrossings, PosedIdentityLatticeMatchesTheBodyFrame)
         }
 }
 
-TEST(MeshCrossings, PosedColumnsCrossEvenlyAloneAndByStrip)
+TEST(MeshCrossings, PosedColumnsCrossEvenlyAloneAndWithThePose)
 {
     // Every column of random poses: an even number of crossings, sorted, and the same
-    // heights, bit for bit, whether the column is decided alone or with its strip.
+    // heights, bit for bit, whether the column is decided alone or with the whole pose.
     std::mt19937 rng(11);
     for (const Named& n : meshes()) {
         SCOPED_TRACE(n.name);
         double radius = 0;
         for (const Vec3d& p : n.mesh.points) radius = std::max(radius, p.norm());
         const BodyMesh mesh(n.mesh.points, n.mesh.triangles, radius);
-        PosedMesh alone, byStrip;
+        PosedMesh alone, whole;
         std::vector<double> line;
         for (int pose = 0; pose < 10; ++pose) {
             PosedLattice l;
@@ -170,12 +170,12 @@ TEST(MeshCrossings, PosedColumnsCrossEvenlyAloneAndByStrip)
             l.a1 = l.b1 = 22;
             l.n = 45;
             alone.build(mesh, l, 1);
-            byStrip.build(mesh, l, 1);
+            whole.build(mesh, l, 1);
             size_t crossings = 0;
             for (int32_t a = l.a0; a <= l.a1; ++a)
                 for (int32_t b = l.b0; b <= l.b1; ++b) {
                     const double *first, *last;
-                    byStrip.stripCrossings(a, b, first, last);
+                    whole.poseCrossings(a, b, first, last);
                     ASSERT_EQ((last - first) % 2, 0) << a << ' ' << b;
                     ASSERT_TRUE(std::is_sorted(first, last));
                     alone.lineCrossings(a, b, line);

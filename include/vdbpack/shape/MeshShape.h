@@ -56,10 +56,10 @@ public:
     bool contains(const Vec3d& p) const override;
     void insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,
                     std::vector<Span>& runs) const override;
-    /// The mesh at a pose, decided column by column, each part when first needed: the
-    /// first few columns alone from the triangles near their lines, then strip by strip,
-    /// each triangle stepped over the columns of its box once (shape/PosedMesh.h). The
-    /// last pose of each thread is kept for the next call with the same lattice.
+    /// The mesh at a pose (shape/PosedMesh.h): the first few columns asked for decided
+    /// alone, from the triangles near their lines, then every column at once, each
+    /// triangle stepped over the column centres of its box. The last pose of each thread
+    /// is kept for the next call with the same lattice.
     std::unique_ptr<LatticeColumns> latticeColumns(const PosedLattice& lattice) const override;
 
     /// @return the file the mesh came from
