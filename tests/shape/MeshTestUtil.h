@@ -9,23 +9,35 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <random>
 #include <string>
 
 namespace vdbpack::test {
 
-/// Box [lo, hi], outward oriented, two triangles per face (diagonal from corner 0 of
-/// the face's quad).
-inline TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi)
+/// The faces of a box whose corner k is (bit 0: x, bit 1: y, bit 2: z of hi, else lo), as
+/// quads counter-clockwise seen from outside.
+constexpr uint32_t BOX_QUADS[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+
+/// @return a mesh holding the eight corners of the box [lo, hi] (numbered as BOX_QUADS
+///         numbers them) and no triangles yet
+inline TriangleMesh boxCorners(const Vec3d& lo, const Vec3d& hi)
 {
     TriangleMesh m;
     for (int k = 0; k < 8; ++k)
         m.points.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& q : quads) {
-        m.triangles.push_back({uint32_t(q[0]), uint32_t(q[1]), uint32_t(q[2])});
-        m.triangles.push_back({uint32_t(q[0]), uint32_t(q[2]), uint32_t(q[3])});
+    return m;
+}
+
+/// Box [lo, hi], outward oriented, two triangles per face (diagonal from corner 0 of
+/// the face's quad).
+inline TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi)
+{
+    TriangleMesh m = boxCorners(lo, hi);
+    for (const auto& q : BOX_QUADS) {
+        m.triangles.push_back({q[0], q[1], q[2]});
+        m.triangles.push_back({q[0], q[2], q[3]});
     }
     return m;
 }
@@ -34,15 +46,11 @@ inline TriangleMesh boxMesh(const Vec3d& lo, const Vec3d& hi)
 /// (so that six triangles meet at each corner and four at each face centre).
 inline TriangleMesh fanBoxMesh(const Vec3d& lo, const Vec3d& hi)
 {
-    TriangleMesh m;
-    for (int k = 0; k < 8; ++k)
-        m.points.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
-    const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-    for (const auto& q : quads) {
+    TriangleMesh m = boxCorners(lo, hi);
+    for (const auto& q : BOX_QUADS) {
         const uint32_t c = uint32_t(m.points.size());
-        m.points.push_back(0.25 * (m.points[size_t(q[0])] + m.points[size_t(q[1])] + m.points[size_t(q[2])] +
-                                   m.points[size_t(q[3])]));
-        for (int e = 0; e < 4; ++e) m.triangles.push_back({uint32_t(q[e]), uint32_t(q[(e + 1) % 4]), c});
+        m.points.push_back(0.25 * (m.points[q[0]] + m.points[q[1]] + m.points[q[2]] + m.points[q[3]]));
+        for (int e = 0; e < 4; ++e) m.triangles.push_back({q[e], q[(e + 1) % 4], c});
     }
     return m;
 }
@@ -83,7 +91,7 @@ inline TriangleMesh torusMesh(double R, double r, int nu, int nv)
     return m;
 }
 
-/// Shoemake's uniformly random rotation.
+/// A uniformly random rotation (a normalised 4-vector of Gaussians).
 inline Quatd randomRotation(std::mt19937& rng)
 {
     std::normal_distribution<double> g(0.0, 1.0);
