@@ -239,34 +239,44 @@ inline void PosedMesh::sweep(const Posed& q)
     // g_i = e_i + tieLeft_i - 1 is >= 0 exactly when the column passes left of edge i (as
     // FlatTriangle::covers() decides), so the column crosses the triangle when no g_i has
     // its sign bit (that of its high word) set. Without branches: every step writes a
-    // crossing, and the count moves on past the ones that cross.
+    // crossing, and the count moves on past the ones that cross. The box is walked as
+    // one loop, row by row (a triangle's box holds a few columns: a loop per row would
+    // cost more than its steps); the height restarts at each row from the plane, as
+    // rowHeight() finds it.
     const PosedLattice& l = mLattice;
     const FlatTriangle& f = q.f;
     const int64_t S = int64_t(1) << mShift;
     const int64_t X0 = int64_t(q.a0) * S - mFx, Y0 = int64_t(q.b0) * S - mFy;
-    const size_t most = mHitCount + size_t(q.a1 - q.a0 + 1) * size_t(q.b1 - q.b0 + 1);
+    const int32_t nb = q.b1 - q.b0 + 1, total = (q.a1 - q.a0 + 1) * nb;
+    const size_t most = mHitCount + size_t(total);
     if (mHits.size() < most) mHits.resize(2 * most);
-    Wide row[3], stepA[3], stepB[3];
+    Wide g[3], stepB[3], nextRow[3];
     for (int i = 0; i < 3; ++i) {
         const int j = i == 2 ? 0 : i + 1;
-        row[i] = edgeValue(f.x[i], f.y[i], f.x[j], f.y[j], X0, Y0) + Wide(f.tieLeft[i]) - 1;
-        stepA[i] = Wide(f.y[i] - f.y[j]) * S;
+        g[i] = edgeValue(f.x[i], f.y[i], f.x[j], f.y[j], X0, Y0) + Wide(f.tieLeft[i]) - 1;
         stepB[i] = Wide(f.x[j] - f.x[i]) * S;
+        nextRow[i] = Wide(f.y[i] - f.y[j]) * S - Wide(nb - 1) * stepB[i];  // last b of a row to b0 of the next
     }
     const double zStep = f.gy * double(S);
+    const uint32_t columnStep = uint32_t(mNb) - uint32_t(nb - 1);  // the same, in column numbers
+    std::pair<uint32_t, double>* hits = mHits.data();
+    size_t count = mHitCount;
     int64_t X = X0;
-    for (int32_t a = q.a0; a <= q.a1; ++a, X += S) {
-        Wide g[3] = {row[0], row[1], row[2]};
-        double z = f.plane(X, Y0);  // stepped as rowHeight() steps it
-        uint32_t column = uint32_t(size_t(a - l.a0) * mNb + size_t(q.b0 - l.b0));
-        for (int32_t b = q.b0; b <= q.b1; ++b, ++column, z += zStep) {
-            const int64_t signs = int64_t(g[0] >> 64) | int64_t(g[1] >> 64) | int64_t(g[2] >> 64);
-            mHits[mHitCount] = {column, std::min(std::max(z, f.zMin), f.zMax)};
-            mHitCount += signs >= 0;
-            for (int i = 0; i < 3; ++i) g[i] += stepB[i];
-        }
-        for (int i = 0; i < 3; ++i) row[i] += stepA[i];
+    double z = f.plane(X0, Y0);
+    uint32_t column = uint32_t(size_t(q.a0 - l.a0) * mNb + size_t(q.b0 - l.b0));
+    for (int32_t k = 0, b = 0; k < total; ++k) {
+        const int64_t signs = int64_t(g[0] >> 64) | int64_t(g[1] >> 64) | int64_t(g[2] >> 64);
+        hits[count] = {column, std::min(std::max(z, f.zMin), f.zMax)};
+        count += signs >= 0;
+        const bool rowEnds = ++b == nb;
+        b = rowEnds ? 0 : b;
+        for (int i = 0; i < 3; ++i) g[i] += rowEnds ? nextRow[i] : stepB[i];
+        X += rowEnds ? S : 0;
+        const double zRow = f.plane(X, Y0), zNext = z + zStep;
+        z = rowEnds ? zRow : zNext;
+        column += rowEnds ? columnStep : 1;
     }
+    mHitCount = count;
 }
 
 inline void PosedMesh::sweepAll()
