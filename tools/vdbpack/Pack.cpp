@@ -6,6 +6,7 @@
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
+#include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/packing/Packer.h>
 
 #include <tbb/global_control.h>
@@ -212,7 +213,9 @@ Runner addPackCommand(CLI::App& app)
     sub->add_option("--seed", o->seed, "random seed (overrides packing.seed)")->check(CLI::NonNegativeNumber);
     sub->add_option("--threads", o->threads, "worker threads (default: all cores); the bed does not depend on it")
         ->check(CLI::PositiveNumber);
-    sub->add_option("--mode", o->mode, "motion model (overrides packing.mode)")->check(CLI::IsMember({"walk", "cgp"}));
+    std::vector<std::string> modes; // from the motion-model table, the one place a model is named
+    for (const MotionModelInfo& m : motionModels()) modes.push_back(m.name);
+    sub->add_option("--mode", o->mode, "motion model (overrides packing.mode)")->check(CLI::IsMember(modes));
     sub->add_flag("-q,--quiet", o->quiet, "no progress line");
     sub->add_option("--replicates", o->replicates,
                     "pack seeds seed .. seed+N-1 into OUTDIR/seed-S and average their profiles in OUTDIR")
