@@ -18,6 +18,7 @@ add_library(vdbpack STATIC
   io/PelletsCsv.cpp
   io/VdbFile.cpp
   io/PackOutput.cpp
+  io/Replicates.cpp
   io/SurfaceExport.cpp
   io/MeshWrite.cpp
   packing/PackParams.cpp

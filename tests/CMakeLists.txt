@@ -12,6 +12,7 @@ add_executable(vdbpack_tests
   io/BedFileTest.cpp
   io/VdbFileTest.cpp
   io/PelletsCsvTest.cpp
+  io/ReplicatesTest.cpp
   io/SurfaceExportTest.cpp
   packing/PackerTest.cpp
   packing/PhysicsTest.cpp

@@ -6,6 +6,7 @@
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
+#include <vdbpack/io/Replicates.h>
 #include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/packing/Packer.h>
 
@@ -169,24 +170,19 @@ int run(const PackCliOptions& o)
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
     if (o.replicates <= 1) return packOne(bed, overrides, o.outDir, threads, o);
 
-    // Replicates: seeds seed .. seed + n - 1, each in its own folder, one after another
-    // with all threads, then the average of their profiles in OUTDIR.
-    const uint64_t seed0 = bed.packing.seed;
+    // Replicates (replicates()): seeds seed .. seed + n - 1, each in its own folder, one
+    // after another with all threads, then the average of their profiles in OUTDIR.
     std::vector<std::string> dirs;
     int worst = EXIT_OK;
-    for (int n = 0; n < o.replicates; ++n) {
-        Bed rep = bed;
-        rep.packing.seed = seed0 + uint64_t(n);
-        std::vector<std::string> repOverrides = overrides;
-        repOverrides.push_back("packing.seed=" + std::to_string(rep.packing.seed));
-        applyOverrides(rep, {"packing.seed=" + std::to_string(rep.packing.seed)});
-        const std::string dir = o.outDir + "/seed-" + std::to_string(rep.packing.seed);
-        std::fprintf(stderr, "vdbpack: replicate %d of %d, seed %llu -> %s\n", n + 1, o.replicates,
-                     (unsigned long long)rep.packing.seed, dir.c_str());
-        const int code = packOne(rep, repOverrides, dir, threads, o);
+    const std::vector<Replicate> reps = replicates(bed, overrides, o.outDir, o.replicates);
+    for (size_t n = 0; n < reps.size(); ++n) {
+        const Replicate& rep = reps[n];
+        std::fprintf(stderr, "vdbpack: replicate %zu of %zu, seed %llu -> %s\n", n + 1, reps.size(),
+                     (unsigned long long)rep.bed.packing.seed, rep.dir.c_str());
+        const int code = packOne(rep.bed, rep.overrides, rep.dir, threads, o);
         if (code == EXIT_INTERRUPTED) return code;
         worst = std::max(worst, code);
-        dirs.push_back(dir);
+        dirs.push_back(rep.dir);
     }
     if (o.analyze) {
         WriteOptions w;
