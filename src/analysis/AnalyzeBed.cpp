@@ -7,6 +7,7 @@
 #include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/Error.h>
 #include <vdbpack/io/BedFile.h>
+#include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
 #include <vdbpack/shape/Shape.h>
 

@@ -6,7 +6,7 @@
 /// an axis has no sign: 0 is a pellet standing upright, 90 one lying flat.
 #pragma once
 
-#include <vdbpack/io/PelletsCsv.h>
+#include <vdbpack/PelletRecord.h>
 
 #include <string>
 #include <vector>

@@ -18,7 +18,7 @@
 #include <vdbpack/analysis/Orientation.h>
 #include <vdbpack/analysis/Structure.h>
 #include <vdbpack/container/Container.h>
-#include <vdbpack/io/PelletsCsv.h>
+#include <vdbpack/PelletRecord.h>
 
 #include <cstdint>
 #include <functional>

@@ -4,6 +4,7 @@
 /// Text fields holding a comma or a double quote are quoted as in RFC 4180.
 #pragma once
 
+#include <vdbpack/PelletRecord.h>
 #include <vdbpack/Types.h>
 
 #include <string>
@@ -11,12 +12,6 @@
 
 namespace vdbpack {
 
-struct PelletRecord {
-    int id = 0;            ///< 1..N, the value of the pellet in the pellet_id grid
-    std::string kind;      ///< name of the pellet kind in the bed file
-    std::string shape;     ///< shape kind ("ring", "mesh", ...)
-    Pose pose;             ///< COM (mm) and body-to-world rotation
-};
 
 /// Write the table atomically (temporary file, then rename). Numbers are written with
 /// enough digits (%.17g) to round-trip exactly.

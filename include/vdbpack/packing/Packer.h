@@ -11,7 +11,7 @@
 
 #include <vdbpack/grid/VoxelSet.h>
 #include <vdbpack/io/BedFile.h>
-#include <vdbpack/io/PelletsCsv.h>
+#include <vdbpack/PelletRecord.h>
 
 #include <cstdint>
 #include <string>
