@@ -2,6 +2,7 @@ configure_file(VersionConfig.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/VersionC
 
 add_library(vdbpack STATIC
   Version.cpp
+  Files.cpp
   shape/Shape.cpp
   shape/AnalyticShapes.cpp
   shape/TriangleMesh.cpp
@@ -10,7 +11,6 @@ add_library(vdbpack STATIC
   container/MeshVessel.cpp
   grid/VoxelSet.cpp
   grid/GridBuild.cpp
-  io/AtomicFile.cpp
   io/BedFile.cpp
   io/BedBuild.cpp
   io/BedEffective.cpp

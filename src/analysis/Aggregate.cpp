@@ -9,8 +9,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/Version.h>
-#include <vdbpack/io/AtomicFile.h>
-#include <vdbpack/io/PackOutput.h>
+#include <vdbpack/Files.h>
 
 #include <nlohmann/json.hpp>
 

@@ -4,7 +4,7 @@
 #include <vdbpack/io/SurfaceExport.h>
 
 #include <vdbpack/Error.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 
 #include <assimp/Exporter.hpp>
 #include <assimp/scene.h>

@@ -4,7 +4,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/Version.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
 
@@ -64,16 +64,6 @@ void recordProcessPeakMemory(const std::string& outDir)
     const double peakMb = double(processPeakMemoryKb()) / 1024.0;
     run["peak_memory_mb"] = std::max(peakMb, run.value("peak_memory_mb", 0.0));
     writeFileAtomic(path, run.dump(2) + "\n");
-}
-
-void checkOutputDirectory(const std::string& outDir)
-{
-    std::error_code ec;
-    fs::create_directories(outDir, ec);
-    if (ec) throw IoError("cannot create output folder '" + outDir + "': " + ec.message());
-    if (!fs::is_directory(outDir)) throw IoError("output path '" + outDir + "' exists and is not a folder");
-    if (::access(outDir.c_str(), W_OK) != 0)
-        throw IoError("output folder '" + outDir + "' is not writable: " + std::string(std::strerror(errno)));
 }
 
 nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& info)

@@ -7,7 +7,7 @@
 #include <vdbpack/io/PelletsCsv.h>
 
 #include <vdbpack/Error.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 
 #include <algorithm>
 #include <charconv>

@@ -5,7 +5,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/Version.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 
 #include <openvdb/io/File.h>
 

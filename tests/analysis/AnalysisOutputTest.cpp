@@ -5,7 +5,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <nlohmann/json.hpp>

@@ -6,7 +6,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/Voidage.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
 

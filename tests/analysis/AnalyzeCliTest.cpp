@@ -3,7 +3,7 @@
 /// exit codes, output files, and the error message for a file without geometry.
 #include "analysis/AnalysisTestUtil.h"
 
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <gtest/gtest.h>

@@ -6,7 +6,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/PoseBed.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/shape/AnalyticShapes.h>
 

@@ -1,7 +1,7 @@
 /// @file io/PelletsCsvTest.cpp
 /// @brief pellets.csv round trip and errors, and the atomic file writer it relies on.
 #include <vdbpack/Error.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/PelletsCsv.h>
 
 #include <gtest/gtest.h>

@@ -4,7 +4,7 @@
 #include <vdbpack/Error.h>
 #include <vdbpack/Version.h>
 #include <vdbpack/container/Container.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <openvdb/io/File.h>

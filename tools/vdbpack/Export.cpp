@@ -4,7 +4,7 @@
 #include "Commands.h"
 
 #include <vdbpack/Error.h>
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/SurfaceExport.h>

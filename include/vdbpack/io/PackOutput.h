@@ -4,6 +4,7 @@
 /// nothing already in the folder is ever left half-overwritten.
 #pragma once
 
+#include <vdbpack/Files.h> // checkOutputDirectory()
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/packing/Packer.h>
 
@@ -42,9 +43,5 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& result, const RunInfo
 ///         bed_file, bed_file_path, effective_bed, pellet_diameter_dpv_mm and the
 ///         container_* keys (docs/vdb-format.md); writePackOutput() adds the run's keys
 std::map<std::string, std::string> bedVdbMetadata(const Bed& bed);
-
-/// Check that @a outDir can be created and written, before a long run starts.
-/// @throws IoError naming the folder and the reason
-void checkOutputDirectory(const std::string& outDir);
 
 } // namespace vdbpack

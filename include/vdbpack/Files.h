@@ -1,6 +1,7 @@
-/// @file io/AtomicFile.h
-/// @brief Write files so that nothing half-written is ever left under the final name:
-/// write to a temporary file in the same folder, then rename over the target.
+/// @file Files.h
+/// @brief File helpers every layer uses. Writes never leave anything half-written under
+/// the final name: they go to a temporary file in the same folder, renamed over the
+/// target. Also whole-file reads, lines, and the check of an output folder.
 #pragma once
 
 #include <functional>
@@ -22,5 +23,9 @@ std::string readFile(const std::string& path);
 /// Call @a fn(line, lineNo) for each line of @a text (numbered from 1), with a trailing
 /// '\r' removed, so that files written on Windows read the same.
 void forEachLine(const std::string& text, const std::function<void(std::string& line, size_t lineNo)>& fn);
+
+/// Check that @a outDir can be created and written, before a long run starts.
+/// @throws IoError naming the folder and the reason
+void checkOutputDirectory(const std::string& outDir);
 
 } // namespace vdbpack

@@ -1,7 +1,7 @@
-/// @file io/AtomicFile.cpp
-/// @brief Atomic file replacement: write "<name>.tmp-<pid>-<counter>" next to the target,
+/// @file Files.cpp
+/// @brief File helpers. Atomic replacement: write "<name>.tmp-<pid>-<counter>" next to the target,
 /// flush it to disk, then rename it over the target (rename is atomic within a folder).
-#include <vdbpack/io/AtomicFile.h>
+#include <vdbpack/Files.h>
 
 #include <vdbpack/Error.h>
 
@@ -110,6 +110,16 @@ void forEachLine(const std::string& text, const std::function<void(std::string& 
         if (!line.empty() && line.back() == '\r') line.pop_back();
         fn(line, ++lineNo);
     }
+}
+
+void checkOutputDirectory(const std::string& outDir)
+{
+    std::error_code ec;
+    fs::create_directories(outDir, ec);
+    if (ec) throw IoError("cannot create output folder '" + outDir + "': " + ec.message());
+    if (!fs::is_directory(outDir)) throw IoError("output path '" + outDir + "' exists and is not a folder");
+    if (::access(outDir.c_str(), W_OK) != 0)
+        throw IoError("output folder '" + outDir + "' is not writable: " + std::string(std::strerror(errno)));
 }
 
 } // namespace vdbpack
