@@ -7,7 +7,7 @@
 /// them. The partial trees cover disjoint voxels, so the merged tree does not depend on
 /// how TBB split the work: the output is deterministic.
 #include <vdbpack/BedVdbKeys.h>
-#include <vdbpack/io/VdbFile.h>
+#include <vdbpack/grid/Grids.h>
 
 #include <vdbpack/Error.h>
 
