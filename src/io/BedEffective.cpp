@@ -183,7 +183,9 @@ std::pair<std::string, std::string> helpTopic(const std::string& title)
     return {section, q1 == std::string::npos ? "" : title.substr(q0 + 1, q1 - q0 - 1)};
 }
 
-std::string helpText(const std::string& topic)
+} // namespace
+
+std::string parameterHelp(const std::string& topic)
 {
     std::ostringstream os;
     os << "Bed-file keys: key = default (unit) valid range, then the meaning.\n"
@@ -213,11 +215,6 @@ std::string helpText(const std::string& topic)
     return os.str();
 }
 
-} // namespace
-
-std::string parameterHelp() { return helpText(""); }
-
-std::string parameterHelp(const std::string& topic) { return helpText(topic); }
 
 std::vector<std::string> parameterHelpTopics()
 {

@@ -102,14 +102,12 @@ nlohmann::json effectiveParameters(const Bed& bed);
 ///         loadBedFile() reads back to the same Bed
 std::string effectiveBedToml(const Bed& bed);
 
-/// @return a help text listing every bed-file key with unit, default, valid range and meaning
-std::string parameterHelp();
-
-/// @return the help of one part of the bed file: a section (`grid`, `feed`, `packing`,
-///         `analysis`, `container`, `pellets`), a container type (`column`, `box`, `mesh`)
-///         or a pellet shape (`ring`, `trilobe`, ...; `mesh` gives both meshes); "" = all
+/// @return a help text listing the bed-file keys with unit, default, valid range and
+///         meaning: all of them, or those of @a topic: a section (`grid`, `feed`,
+///         `packing`, `analysis`, `container`, `pellets`), a container type (`column`,
+///         `box`, `mesh`) or a pellet shape (`ring`, `trilobe`, ...; `mesh` gives both)
 /// @throws BedFileError naming the topic, the closest valid one and every valid one
-std::string parameterHelp(const std::string& topic);
+std::string parameterHelp(const std::string& topic = "");
 
 /// @return the topics parameterHelp(topic) takes, in the order of the help
 std::vector<std::string> parameterHelpTopics();
