@@ -22,6 +22,7 @@ add_library(vdbpack STATIC
   io/SurfaceExport.cpp
   io/MeshWrite.cpp
   packing/PackParams.cpp
+  packing/PackInput.cpp
   packing/Random.cpp
   packing/Occupancy.cpp
   packing/MotionModels.cpp

@@ -532,9 +532,11 @@ void buildBed(BedDraft& d, Diagnostics& diag)
     if (b.container && shapesOk) {
         checkAgainstContainer(d, shapes, diag);
         b.population.kinds.clear();
+        b.pelletSpecs.clear();
         for (size_t i = 0; i < d.pellets.size(); ++i) {
             const PelletDraft& p = d.pellets[i];
-            b.population.kinds.push_back({p.name, shapes[i], p.count, p.fraction, p.spec});
+            b.population.kinds.push_back({p.name, shapes[i], p.count, p.fraction});
+            b.pelletSpecs.push_back(p.spec);
         }
         if (diag.empty() && d.voxelSizeValid) {
             checkMemory(d, estimateMemoryBytes(b), diag);
@@ -543,11 +545,13 @@ void buildBed(BedDraft& d, Diagnostics& diag)
     if (!diag.empty() || !d.voxelSizeValid) return;
 
     // Mesh pellets: sample the master level sets at least as finely as the lattice.
-    for (PelletKind& k : b.population.kinds) {
-        if (k.spec.type == "mesh" && k.shape->minWidth() / 64.0 > h) {
-            const PelletDraft& p = d.pellets[size_t(&k - b.population.kinds.data())];
-            const Origin origin{p.context(), "shape", &k.spec, findType(shapeTypes(), "mesh"), &p.lines, p.line};
-            k.shape = guarded(diag, origin, [&] { return makeShape(k.spec, h); });
+    for (size_t n = 0; n < b.population.kinds.size(); ++n) {
+        PelletKind& k = b.population.kinds[n];
+        const GeometrySpec& spec = b.pelletSpec(n);
+        if (spec.type == "mesh" && k.shape->minWidth() / 64.0 > h) {
+            const PelletDraft& p = d.pellets[n];
+            const Origin origin{p.context(), "shape", &spec, findType(shapeTypes(), "mesh"), &p.lines, p.line};
+            k.shape = guarded(diag, origin, [&] { return makeShape(spec, h); });
         }
     }
 }
@@ -562,18 +566,18 @@ BedDraft draftFromBed(const Bed& bed)
     d.containerValid = !bed.containerSpec.type.empty();
     if (!d.containerValid) d.givenContainer = bed.container;
     d.pelletsValid = true;
-    int index = 1;
-    for (const PelletKind& k : bed.population.kinds) {
+    for (size_t n = 0; n < bed.population.kinds.size(); ++n) {
+        const PelletKind& k = bed.population.kinds[n];
         PelletDraft p;
-        p.index = index++;
+        p.index = int(n + 1);
         p.name = k.name;
         p.nameGiven = true;
-        p.spec = k.spec;
+        p.spec = bed.pelletSpec(n);
         p.hasCount = k.count > 0;
         p.count = k.count;
         p.hasFraction = k.count <= 0;
         p.fraction = k.count > 0 ? 0 : k.fraction;
-        p.valid = !k.spec.type.empty();
+        p.valid = !p.spec.type.empty();
         if (!p.valid) p.given = k.shape;
         d.pellets.push_back(p);
     }

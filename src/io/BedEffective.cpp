@@ -127,9 +127,11 @@ nlohmann::json effectiveParameters(const Bed& bed)
     j["container"] = container;
 
     j["pellets"] = nlohmann::json::array();
-    for (const PelletKind& k : bed.population.kinds) {
-        nlohmann::json p = {{"name", k.name}, {"shape", k.spec.type}};
-        if (const GeometryType* t = findType(shapeTypes(), k.spec.type)) geometryJson(k.spec, *t, p);
+    for (size_t n = 0; n < bed.population.kinds.size(); ++n) {
+        const PelletKind& k = bed.population.kinds[n];
+        const GeometrySpec& spec = bed.pelletSpec(n);
+        nlohmann::json p = {{"name", k.name}, {"shape", spec.type}};
+        if (const GeometryType* t = findType(shapeTypes(), spec.type)) geometryJson(spec, *t, p);
         else if (k.shape) p = {{"name", k.name}, {"shape", k.shape->kind()}, {"made_in_code", k.shape->describe()}};
         if (k.count > 0) p["count"] = k.count;
         else p["fraction"] = k.fraction;
@@ -155,12 +157,14 @@ std::string effectiveBedToml(const Bed& bed)
            << "\n[container]\ntype = " << quoteString(bed.container->kind()) << "\n";
     }
 
-    for (const PelletKind& k : bed.population.kinds) {
-        const GeometryType* t = findType(shapeTypes(), k.spec.type);
+    for (size_t n = 0; n < bed.population.kinds.size(); ++n) {
+        const PelletKind& k = bed.population.kinds[n];
+        const GeometrySpec& spec = bed.pelletSpec(n);
+        const GeometryType* t = findType(shapeTypes(), spec.type);
         if (!t && k.shape) os << "\n# This kind was made in code, not read from a bed file: " << k.shape->describe();
         os << "\n[[pellets]]\nname = " << quoteString(k.name) << "\nshape = "
-           << quoteString(t || !k.shape ? k.spec.type : k.shape->kind()) << "\n";
-        if (t) geometryToml(k.spec, *t, os);
+           << quoteString(t || !k.shape ? spec.type : k.shape->kind()) << "\n";
+        if (t) geometryToml(spec, *t, os);
         if (k.count > 0) os << "count = " << k.count << "\n";
         else os << "fraction = " << formatNumber(k.fraction) << "\n";
     }

@@ -18,7 +18,8 @@ constexpr double INF = std::numeric_limits<double>::infinity();
 constexpr double INT_MAX_D = 2147483647.0;
 constexpr double INT64_MAX_D = 9223372036854775807.0;
 
-// Accessor helpers: an option bound to a double, int or int64 member of Bed.
+// Accessor helpers: an option bound to a double, int or int64 member of Bed (or of the
+// PackInput it is).
 Option numberOption(const char* section, const char* key, const char* unit, Range range,
                     const char* help, double Bed::*outer, bool required = false)
 {
@@ -27,18 +28,18 @@ Option numberOption(const char* section, const char* key, const char* unit, Rang
             [outer](Bed& b, const Value& v) { b.*outer = v.number; }};
 }
 
-template <class Params, class Field>
+template <class Owner, class Params, class Field>
 Option numberField(const char* section, const char* key, const char* unit, Range range,
-                   const char* help, Params Bed::*params, Field Params::*field)
+                   const char* help, Params Owner::*params, Field Params::*field)
 {
     return {section, key, ValueType::Number, unit, range, {}, false, help,
             [=](const Bed& b) { Value v; v.number = double((b.*params).*field); return v; },
             [=](Bed& b, const Value& v) { (b.*params).*field = Field(v.number); }};
 }
 
-template <class Params, class Field>
+template <class Owner, class Params, class Field>
 Option integerField(const char* section, const char* key, const char* unit, Range range,
-                    const char* help, Params Bed::*params, Field Params::*field)
+                    const char* help, Params Owner::*params, Field Params::*field)
 {
     return {section, key, ValueType::Integer, unit, range, {}, false, help,
             [=](const Bed& b) { Value v; v.integer = int64_t((b.*params).*field); return v; },

@@ -63,7 +63,7 @@ int FeedPlan::kindOf(long n) const
     return int(mPop.kinds.size()) - 1;
 }
 
-Feeder::Feeder(const Bed& bed, const Occupancy& occ, double d)
+Feeder::Feeder(const PackInput& bed, const Occupancy& occ, double d)
     : mBed(bed), mOcc(occ), mH(bed.voxelSize), mD(d), mFeedRate(effectiveFeedRate(bed.packing, bed.voxelSize)),
       mPlan(bed.population, bed.packing.seed), mTarget(mPlan.total())
 {

@@ -7,7 +7,7 @@
 #include "packing/EngineState.h"
 #include "packing/Occupancy.h"
 
-#include <vdbpack/io/BedFile.h>
+#include <vdbpack/packing/PackInput.h>
 
 #include <climits>
 #include <cstdint>
@@ -39,7 +39,7 @@ public:
     using PlaceFn = std::function<bool(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk& at)>;
 
     /// @param d  the pellet diameter lengths are counted in (largest d_pv, mm)
-    Feeder(const Bed& bed, const Occupancy& occ, double d);
+    Feeder(const PackInput& bed, const Occupancy& occ, double d);
 
     /// One step of feeding: stops at the fill height, lets the next pellet enter when the
     /// feed rate allows and a free place in the orifice is found.
@@ -63,7 +63,7 @@ public:
     double measureFillLevel(const std::vector<PelletState>& pellets) const;
 
 private:
-    const Bed& mBed;
+    const PackInput& mBed;
     const Occupancy& mOcc;
     double mH, mD;
     double mFeedRate; ///< pellets per 100 steps (effectiveFeedRate)

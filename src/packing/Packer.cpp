@@ -53,7 +53,7 @@ Occupancy makeOccupancy(const Container& c, double h)
 
 class Engine {
 public:
-    Engine(const Bed& bed, const PackOptions& opt)
+    Engine(const PackInput& bed, const PackOptions& opt)
         : mBed(bed), mOpt(opt), mParams(bed.packing), mH(bed.voxelSize), mD(bed.pelletDiameter()),
           mModel(makeMotionModel(bed.packing.mode)), mOcc(makeOccupancy(*bed.container, bed.voxelSize)),
           mFeeder(bed, mOcc, mD)
@@ -89,7 +89,7 @@ private:
     void report(int64_t step);
     void assemble(int64_t steps, StopReason stopped, double seconds);
 
-    const Bed& mBed;
+    const PackInput& mBed;
     PackOptions mOpt;
     const PackParams& mParams;
     double mH;
@@ -448,7 +448,7 @@ void Engine::assemble(int64_t step, StopReason stopped, double seconds)
 
 } // namespace
 
-PackResult packBed(const Bed& bed, const PackOptions& options)
+PackResult packBed(const PackInput& bed, const PackOptions& options)
 {
     if (!bed.container) throw PackError("bed has no container");
     Engine engine(bed, options);

@@ -261,8 +261,8 @@ TEST_F(BedFileTest, ReferenceRunMatchesTheAppendix)
     const double outer = bed.containerSpec.number("inner_diameter") + 2 * bed.containerSpec.number("wall_thickness");
     EXPECT_NEAR(outer / h, 521, 1e-9);
     EXPECT_NEAR(bed.container->height() / h, 600, 1e-9);
-    EXPECT_NEAR(bed.population.kinds[0].spec.number("hole_diameter") / h, 30, 1e-9);
-    EXPECT_NEAR(bed.population.kinds[0].spec.number("diameter") / h, 63.5, 1e-9); // 12.7 mm
+    EXPECT_NEAR(bed.pelletSpec(0).number("hole_diameter") / h, 30, 1e-9);
+    EXPECT_NEAR(bed.pelletSpec(0).number("diameter") / h, 63.5, 1e-9); // 12.7 mm
 }
 
 TEST_F(BedFileTest, ShellSideBedsHaveTheirTubes)
@@ -279,7 +279,7 @@ TEST_F(BedFileTest, ShellSideBedsHaveTheirTubes)
     ASSERT_EQ(oa2.container->tubes().size(), 1u);
     EXPECT_NEAR(std::hypot(oa2.container->tubes()[0].x, oa2.container->tubes()[0].y), 9.24, 0.01);
     const Bed ca4 = loadBedFile(VDBPACK_SOURCE_DIR "/data/beds/ca4.toml");
-    EXPECT_DOUBLE_EQ(ca4.population.kinds[0].spec.number("height"), 3.6);
+    EXPECT_DOUBLE_EQ(ca4.pelletSpec(0).number("height"), 3.6);
 }
 
 TEST_F(BedFileTest, DefaultsAreApplied)
@@ -697,7 +697,7 @@ TEST_F(BedFileTest, MeshPelletResolvesARelativePath)
     const PelletKind& k = bed.population.kinds[0];
     EXPECT_EQ(k.shape->kind(), "mesh");
     EXPECT_NEAR(k.shape->volume(), 1000.0, 1e-6);
-    EXPECT_EQ(fs::path(k.spec.file), fs::path(mDir / "meshes/cube.stl").lexically_normal());
+    EXPECT_EQ(fs::path(bed.pelletSpec(0).file), fs::path(mDir / "meshes/cube.stl").lexically_normal());
     // The effective bed names the mesh by its absolute path, so it loads from anywhere.
     const std::string copy = write("elsewhere/effective.toml", effectiveBedToml(bed));
     expectSameBed(bed, loadBedFile(copy));
@@ -797,7 +797,7 @@ rings = 10
     EXPECT_EQ(bed.population.kinds[0].shape->kind(), "trilobe");
     EXPECT_EQ(bed.population.kinds[1].shape->kind(), "quadrilobe");
     EXPECT_EQ(bed.population.kinds[2].shape->kind(), "sphere");
-    EXPECT_DOUBLE_EQ(bed.population.kinds[1].spec.number("centre_radius"), 1.5);
+    EXPECT_DOUBLE_EQ(bed.pelletSpec(1).number("centre_radius"), 1.5);
     EXPECT_EQ(bed.population.totalCount, 0);
     EXPECT_DOUBLE_EQ(bed.population.fillHeight, 20);
     const std::string copy = write("box-effective.toml", effectiveBedToml(bed));
@@ -807,7 +807,7 @@ rings = 10
 TEST_F(BedFileTest, KindCountsApportionFractions)
 {
     Population pop;
-    for (double f : {0.5, 0.3, 0.2}) pop.kinds.push_back({"k", nullptr, 0, f, {}});
+    for (double f : {0.5, 0.3, 0.2}) pop.kinds.push_back({"k", nullptr, 0, f});
     pop.totalCount = 11;
     const std::vector<long> counts = kindCounts(pop);
     ASSERT_EQ(counts.size(), 3u);
@@ -855,7 +855,7 @@ TEST_F(BedFileTest, OverridesKeepGeometryMadeInCode)
     Bed bed;
     bed.voxelSize = 0.5;
     bed.container = std::make_shared<Column>(60.0, 40.0, 1.0, 1.0);
-    bed.population.kinds.push_back({"ball", std::make_shared<Sphere>(6.0), 5, 1.0, {}});
+    bed.population.kinds.push_back({"ball", std::make_shared<Sphere>(6.0), 5, 1.0});
     bed.population.totalCount = 5;
     applyOverrides(bed, {"packing.rebound_probability=0.2"});
     EXPECT_DOUBLE_EQ(bed.packing.reboundProbability, 0.2);

@@ -9,7 +9,7 @@
 
 #include <vdbpack/analysis/AnalysisParams.h>
 #include <vdbpack/container/Container.h>
-#include <vdbpack/packing/PackParams.h>
+#include <vdbpack/packing/PackInput.h>
 #include <vdbpack/shape/Shape.h>
 
 #include <nlohmann/json_fwd.hpp>
@@ -34,51 +34,20 @@ struct GeometrySpec {
     double number(const std::string& key, double fallback = 0) const;
 };
 
-/// One kind of pellet in the population.
-struct PelletKind {
-    std::string name;       ///< user's name for the kind (default: the shape kind)
-    ShapePtr shape;         ///< the shape
-    long count = 0;         ///< number to feed (0: use fraction)
-    double fraction = 0;    ///< number fraction of the feed; with counts, count / total
-    GeometrySpec spec;      ///< the [[pellets]] keys the shape was made from
-};
-
-/// What to pour: one or more pellet kinds, and when to stop feeding.
-///
-/// Either every kind has a count (then totalCount is their sum and each fraction is
-/// count / totalCount), or every kind has a fraction (count = 0; fractions sum to 1) and
-/// totalCount comes from [feed] count (0 = no count limit). Feeding stops when totalCount
-/// pellets have been fed (if > 0) or when the bed top reaches fillHeight (if > 0),
-/// whichever comes first; a valid Population has at least one of the two.
-struct Population {
-    std::vector<PelletKind> kinds;
-    long totalCount = 0;     ///< pellets to feed in all; 0 = until fillHeight is reached
-    double fillHeight = 0;   ///< stop feeding when the bed top reaches this height (mm); 0 = off
-    /// pellet diameters (largest d_pv): when the bed has settled more than this below
-    /// fillHeight, feeding resumes (a top-up) until the surface reaches it again
-    double fillTolerance = 0.75;
-};
-
-/// @return the number of pellets of each kind to feed: the kinds' counts when they have
-///         counts; else, when totalCount > 0, the fractions apportioned to whole pellets
-///         (largest remainder, summing to totalCount); else (fill height only) zeros,
-///         and the feeder draws each pellet's kind at random by fraction
-std::vector<long> kindCounts(const Population& population);
-
-/// A complete, validated bed description.
-struct Bed {
+/// A complete, validated bed description: what the engine needs (PackInput), where it
+/// came from, the keys its container and pellet shapes were made from, and the
+/// [analysis] section.
+struct Bed : PackInput {
     std::string sourcePath;   ///< file it was read from ("" for text)
     std::string sourceText;   ///< the file's text, stored in outputs for reproducibility
-    double voxelSize = 0;     ///< lattice edge h (mm)
-    ContainerPtr container;
     GeometrySpec containerSpec; ///< the [container] keys the container was made from
-    Population population;
-    PackParams packing;
+    /// pelletSpecs[n]: the [[pellets]] keys population.kinds[n] was made from (shorter
+    /// than the kinds, or with an empty type, for kinds made in code)
+    std::vector<GeometrySpec> pelletSpecs;
     AnalysisParams analysis;
 
-    /// @return the largest d_pv (mm) of the pellet kinds (the "pellet diameter" that
-    ///         lengths such as lock depth and drop height are expressed in)
-    double pelletDiameter() const;
+    /// @return pelletSpecs[n], or an empty spec (type "") for a kind made in code
+    const GeometrySpec& pelletSpec(size_t n) const;
 };
 
 /// Read and validate a bed file. Relative mesh paths are resolved against the file's folder.

@@ -10,7 +10,7 @@
 #pragma once
 
 #include <vdbpack/grid/VoxelSet.h>
-#include <vdbpack/io/BedFile.h>
+#include <vdbpack/packing/PackInput.h>
 #include <vdbpack/PelletRecord.h>
 
 #include <cstdint>
@@ -101,8 +101,8 @@ struct PackResult {
     int topUps = 0;                    ///< times feeding resumed after the bed settled below the fill height
 };
 
-/// Pack @a bed. Never throws for a run that merely stops early (see PackResult::stopped);
+/// Pack @a bed (io's Bed is a PackInput). Never throws for a run that merely stops early (see PackResult::stopped);
 /// throws vdbpack::Error for a bed that cannot be packed at all.
-PackResult packBed(const Bed& bed, const PackOptions& options = {});
+PackResult packBed(const PackInput& bed, const PackOptions& options = {});
 
 } // namespace vdbpack
