@@ -3,6 +3,7 @@ configure_file(VersionConfig.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/VersionC
 add_library(vdbpack STATIC
   Version.cpp
   Files.cpp
+  Format.cpp
   shape/Shape.cpp
   shape/AnalyticShapes.cpp
   shape/TriangleMesh.cpp

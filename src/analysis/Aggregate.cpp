@@ -165,15 +165,15 @@ AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::s
             throw AnalysisError("aggregate: " + r.dir + " has " + std::to_string(r.radial.rows) + " rings but " + first.dir +
                                 " has " + std::to_string(first.radial.rows) + "; analyse every run with the same --rings");
         if (!(std::abs(R - a.geometry.innerRadius) <= 1e-6 * a.geometry.innerRadius))
-            throw AnalysisError("aggregate: " + r.dir + " has a column of radius " + detail::formatNumber(R) + " mm but " +
-                                first.dir + " has " + detail::formatNumber(a.geometry.innerRadius) + " mm");
+            throw AnalysisError("aggregate: " + r.dir + " has a column of radius " + formatNumber(R) + " mm but " +
+                                first.dir + " has " + formatNumber(a.geometry.innerRadius) + " mm");
         const double slice = number(r.summary, "/parameters/slice_mm");
         if (!(std::abs(slice - slice0) <= 1e-6 * slice0))
-            throw AnalysisError("aggregate: " + r.dir + " has " + detail::formatNumber(slice) + " mm slices but " + first.dir +
-                                " has " + detail::formatNumber(slice0) + " mm; analyse every run with the same slice thickness");
+            throw AnalysisError("aggregate: " + r.dir + " has " + formatNumber(slice) + " mm slices but " + first.dir +
+                                " has " + formatNumber(slice0) + " mm; analyse every run with the same slice thickness");
         if (std::abs(number(r.summary, "/geometry/voxel_size_mm") - a.geometry.voxelSize) > 1e-9 * a.geometry.voxelSize)
             a.notes.push_back(r.dir + " has a different voxel size (" +
-                              detail::formatNumber(number(r.summary, "/geometry/voxel_size_mm")) + " mm)");
+                              formatNumber(number(r.summary, "/geometry/voxel_size_mm")) + " mm)");
     }
 
     // Radial profile: ring by ring over all runs.

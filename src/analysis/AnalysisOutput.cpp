@@ -7,6 +7,7 @@
 #include "analysis/Report.h"
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/Version.h>
 #include <vdbpack/Files.h>
 
@@ -27,10 +28,7 @@ namespace detail {
 
 std::string csvNumber(double v)
 {
-    if (!std::isfinite(v)) return "";
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.8g", v);
-    return buf;
+    return std::isfinite(v) ? formatNumber(v, 8) : "";
 }
 
 std::string radialCsv(const std::vector<RadialRing>& rings, const std::vector<double>& stdev, int runs)

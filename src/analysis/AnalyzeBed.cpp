@@ -29,7 +29,6 @@ namespace vdbpack {
 
 namespace {
 
-using detail::formatNumber;
 
 /// The header of a .vdb: file metadata and the grids' names and types (no trees).
 struct VdbHeader {

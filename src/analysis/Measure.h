@@ -4,6 +4,7 @@
 /// tally that bins them by axial layer and radial ring. Private to the library.
 #pragma once
 
+#include <vdbpack/Format.h>
 #include <vdbpack/analysis/Voidage.h>
 
 #include <cstddef>
@@ -143,8 +144,5 @@ void structureFigures(VoidageResult& result, const std::vector<PelletRecord>* po
 /// First minimum of a radial profile from the wall and the first peak after it (rules
 /// in docs/analysis.md); @a dpv <= 0 uses local extrema of a 3-ring moving average.
 void radialExtrema(const std::vector<RadialRing>& rings, double dpv, ProfilePoint& minimum, ProfilePoint& peak);
-
-/// Format a number like %.*g.
-std::string formatNumber(double v, int digits = 6);
 
 } // namespace vdbpack::detail

@@ -29,7 +29,6 @@ namespace vdbpack {
 
 namespace {
 
-using detail::formatNumber;
 
 std::string kindNames(const Bed& bed)
 {

@@ -27,18 +27,12 @@ nlohmann::json holeJson(const HoleFillSummary& h)
 
 std::string percent(double v, int decimals = 1)
 {
-    if (!std::isfinite(v)) return "-";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.*f %%", decimals, 100 * v);
-    return buf;
+    return std::isfinite(v) ? formatFixed(100 * v, decimals) + " %" : "-";
 }
 
 std::string fixed(double v, int decimals)
 {
-    if (!std::isfinite(v)) return "-";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    return buf;
+    return std::isfinite(v) ? formatFixed(v, decimals) : "-";
 }
 
 std::string tiltBins(const AngleHistogram& h)

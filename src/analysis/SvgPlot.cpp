@@ -3,6 +3,8 @@
 /// axis in other units, shaded ranges, reference lines, bands, lines and bars, legend.
 #include "analysis/SvgPlot.h"
 
+#include <vdbpack/Format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,20 +13,6 @@
 namespace vdbpack::detail {
 
 namespace {
-
-std::string num(double v, int digits = 4)
-{
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
-}
-
-std::string px(double v)
-{
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.1f", v);
-    return buf;
-}
 
 /// Tick step of about range / target, rounded to 1, 2 or 5 times a power of ten.
 double niceStep(double range, int target)
@@ -117,43 +105,43 @@ std::string svgPlot(const PlotSpec& s)
       << "\" viewBox=\"0 0 " << s.width << ' ' << s.height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
     o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
     if (!s.title.empty())
-        o << "<text x=\"" << px(left) << "\" y=\"16\" font-size=\"14\" font-weight=\"bold\">" << htmlEscape(s.title) << "</text>\n";
-    o << "<defs><clipPath id=\"clip-" << s.id << "\"><rect x=\"" << px(left) << "\" y=\"" << px(top) << "\" width=\"" << px(W)
-      << "\" height=\"" << px(H) << "\"/></clipPath></defs>\n";
+        o << "<text x=\"" << formatFixed(left, 1) << "\" y=\"16\" font-size=\"14\" font-weight=\"bold\">" << htmlEscape(s.title) << "</text>\n";
+    o << "<defs><clipPath id=\"clip-" << s.id << "\"><rect x=\"" << formatFixed(left, 1) << "\" y=\"" << formatFixed(top, 1) << "\" width=\"" << formatFixed(W, 1)
+      << "\" height=\"" << formatFixed(H, 1) << "\"/></clipPath></defs>\n";
     const std::string clip = "clip-path=\"url(#clip-" + s.id + ")\"";
 
     // Shaded ranges, grid and ticks.
     for (const auto& r : s.shaded) {
         const double a = X(std::max(r.x0, x0)), b = X(std::min(r.x1, x1));
         if (b <= a) continue;
-        o << "<rect x=\"" << px(a) << "\" y=\"" << px(top) << "\" width=\"" << px(b - a) << "\" height=\"" << px(H)
+        o << "<rect x=\"" << formatFixed(a, 1) << "\" y=\"" << formatFixed(top, 1) << "\" width=\"" << formatFixed(b - a, 1) << "\" height=\"" << formatFixed(H, 1)
           << "\" fill=\"#f3efe0\"/>\n";
         if (!r.label.empty())
-            o << "<text x=\"" << px(0.5 * (a + b)) << "\" y=\"" << px(top + 14) << "\" text-anchor=\"middle\" fill=\"#8a7a40\">"
+            o << "<text x=\"" << formatFixed(0.5 * (a + b), 1) << "\" y=\"" << formatFixed(top + 14, 1) << "\" text-anchor=\"middle\" fill=\"#8a7a40\">"
               << htmlEscape(r.label) << "</text>\n";
     }
     for (double t : ticks(x0, x1, 8)) {
-        o << "<line x1=\"" << px(X(t)) << "\" x2=\"" << px(X(t)) << "\" y1=\"" << px(top) << "\" y2=\"" << px(top + H)
+        o << "<line x1=\"" << formatFixed(X(t), 1) << "\" x2=\"" << formatFixed(X(t), 1) << "\" y1=\"" << formatFixed(top, 1) << "\" y2=\"" << formatFixed(top + H, 1)
           << "\" stroke=\"#e6e6e6\"/>\n";
-        o << "<line x1=\"" << px(X(t)) << "\" x2=\"" << px(X(t)) << "\" y1=\"" << px(top + H) << "\" y2=\"" << px(top + H + 5)
+        o << "<line x1=\"" << formatFixed(X(t), 1) << "\" x2=\"" << formatFixed(X(t), 1) << "\" y1=\"" << formatFixed(top + H, 1) << "\" y2=\"" << formatFixed(top + H + 5, 1)
           << "\" stroke=\"black\"/>\n";
-        o << "<text x=\"" << px(X(t)) << "\" y=\"" << px(top + H + 18) << "\" text-anchor=\"middle\">" << num(t) << "</text>\n";
+        o << "<text x=\"" << formatFixed(X(t), 1) << "\" y=\"" << formatFixed(top + H + 18, 1) << "\" text-anchor=\"middle\">" << formatNumber(t, 4) << "</text>\n";
     }
     for (double t : ticks(y0, y1, 6)) {
-        o << "<line x1=\"" << px(left) << "\" x2=\"" << px(left + W) << "\" y1=\"" << px(Y(t)) << "\" y2=\"" << px(Y(t))
+        o << "<line x1=\"" << formatFixed(left, 1) << "\" x2=\"" << formatFixed(left + W, 1) << "\" y1=\"" << formatFixed(Y(t), 1) << "\" y2=\"" << formatFixed(Y(t), 1)
           << "\" stroke=\"#e6e6e6\"/>\n";
-        o << "<line x1=\"" << px(left - 5) << "\" x2=\"" << px(left) << "\" y1=\"" << px(Y(t)) << "\" y2=\"" << px(Y(t))
+        o << "<line x1=\"" << formatFixed(left - 5, 1) << "\" x2=\"" << formatFixed(left, 1) << "\" y1=\"" << formatFixed(Y(t), 1) << "\" y2=\"" << formatFixed(Y(t), 1)
           << "\" stroke=\"black\"/>\n";
-        o << "<text x=\"" << px(left - 8) << "\" y=\"" << px(Y(t) + 4) << "\" text-anchor=\"end\">" << num(t) << "</text>\n";
+        o << "<text x=\"" << formatFixed(left - 8, 1) << "\" y=\"" << formatFixed(Y(t) + 4, 1) << "\" text-anchor=\"end\">" << formatNumber(t, 4) << "</text>\n";
     }
     if (s.topScale > 0) {
         for (double t : ticks(x0 * s.topScale, x1 * s.topScale, 8)) {
             const double xp = X(t / s.topScale);
-            o << "<line x1=\"" << px(xp) << "\" x2=\"" << px(xp) << "\" y1=\"" << px(top - 5) << "\" y2=\"" << px(top)
+            o << "<line x1=\"" << formatFixed(xp, 1) << "\" x2=\"" << formatFixed(xp, 1) << "\" y1=\"" << formatFixed(top - 5, 1) << "\" y2=\"" << formatFixed(top, 1)
               << "\" stroke=\"black\"/>\n";
-            o << "<text x=\"" << px(xp) << "\" y=\"" << px(top - 9) << "\" text-anchor=\"middle\">" << num(t) << "</text>\n";
+            o << "<text x=\"" << formatFixed(xp, 1) << "\" y=\"" << formatFixed(top - 9, 1) << "\" text-anchor=\"middle\">" << formatNumber(t, 4) << "</text>\n";
         }
-        o << "<text x=\"" << px(left + 0.5 * W) << "\" y=\"" << px(top - 26) << "\" text-anchor=\"middle\">"
+        o << "<text x=\"" << formatFixed(left + 0.5 * W, 1) << "\" y=\"" << formatFixed(top - 26, 1) << "\" text-anchor=\"middle\">"
           << htmlEscape(s.topLabel) << "</text>\n";
     }
 
@@ -163,11 +151,11 @@ std::string svgPlot(const PlotSpec& s)
             std::string up, down;
             for (size_t n = 0; n < p.x.size(); ++n) {
                 if (!std::isfinite(p.lo[n]) || !std::isfinite(p.hi[n])) continue;
-                up += px(X(p.x[n])) + "," + px(Y(p.hi[n])) + " ";
+                up += formatFixed(X(p.x[n]), 1) + "," + formatFixed(Y(p.hi[n]), 1) + " ";
             }
             for (size_t n = p.x.size(); n-- > 0;) {
                 if (!std::isfinite(p.lo[n]) || !std::isfinite(p.hi[n])) continue;
-                down += px(X(p.x[n])) + "," + px(Y(p.lo[n])) + " ";
+                down += formatFixed(X(p.x[n]), 1) + "," + formatFixed(Y(p.lo[n]), 1) + " ";
             }
             o << "<polygon points=\"" << up << down << "\" fill=\"" << p.colour << "\" fill-opacity=\"0.2\" stroke=\"none\" "
               << clip << "/>\n";
@@ -177,9 +165,9 @@ std::string svgPlot(const PlotSpec& s)
                 if (!std::isfinite(p.y[n])) continue;
                 const double a = X(p.x[n] + p.barOffset - 0.5 * p.barWidth), b = X(p.x[n] + p.barOffset + 0.5 * p.barWidth);
                 const double ya = Y(std::max(p.y[n], y0)), yb = Y(std::max(0.0, y0));
-                o << "<rect x=\"" << px(a) << "\" y=\"" << px(std::min(ya, yb)) << "\" width=\"" << px(b - a) << "\" height=\""
-                  << px(std::abs(yb - ya)) << "\" fill=\"" << p.colour << "\" fill-opacity=\"0.85\"><title>"
-                  << htmlEscape(p.label) << ": " << num(p.y[n]) << "</title></rect>\n";
+                o << "<rect x=\"" << formatFixed(a, 1) << "\" y=\"" << formatFixed(std::min(ya, yb), 1) << "\" width=\"" << formatFixed(b - a, 1) << "\" height=\""
+                  << formatFixed(std::abs(yb - ya), 1) << "\" fill=\"" << p.colour << "\" fill-opacity=\"0.85\"><title>"
+                  << htmlEscape(p.label) << ": " << formatNumber(p.y[n], 4) << "</title></rect>\n";
             }
             continue;
         }
@@ -190,7 +178,7 @@ std::string svgPlot(const PlotSpec& s)
                 pen = false;
                 continue;
             }
-            path += (pen ? "L" : "M") + px(X(p.x[n])) + "," + px(Y(p.y[n])) + " ";
+            path += (pen ? "L" : "M") + formatFixed(X(p.x[n]), 1) + "," + formatFixed(Y(p.y[n]), 1) + " ";
             pen = true;
         }
         o << "<path d=\"" << path << "\" fill=\"none\" stroke=\"" << p.colour << "\" stroke-width=\"1.8\""
@@ -198,44 +186,44 @@ std::string svgPlot(const PlotSpec& s)
         if (p.markers)
             for (size_t n = 0; n < p.x.size(); ++n)
                 if (std::isfinite(p.x[n]) && std::isfinite(p.y[n]))
-                    o << "<circle cx=\"" << px(X(p.x[n])) << "\" cy=\"" << px(Y(p.y[n])) << "\" r=\"2.2\" fill=\"" << p.colour
+                    o << "<circle cx=\"" << formatFixed(X(p.x[n]), 1) << "\" cy=\"" << formatFixed(Y(p.y[n]), 1) << "\" r=\"2.2\" fill=\"" << p.colour
                       << "\" " << clip << "/>\n";
     }
     for (const auto& r : s.hLines) {
         if (!std::isfinite(r.value) || r.value < y0 || r.value > y1) continue;
-        o << "<line x1=\"" << px(left) << "\" x2=\"" << px(left + W) << "\" y1=\"" << px(Y(r.value)) << "\" y2=\""
-          << px(Y(r.value)) << "\" stroke=\"" << r.colour << "\" stroke-dasharray=\"5,4\"/>\n";
-        o << "<text x=\"" << px(left + W - 4) << "\" y=\"" << px(Y(r.value) - 4) << "\" text-anchor=\"end\" fill=\"" << r.colour
+        o << "<line x1=\"" << formatFixed(left, 1) << "\" x2=\"" << formatFixed(left + W, 1) << "\" y1=\"" << formatFixed(Y(r.value), 1) << "\" y2=\""
+          << formatFixed(Y(r.value), 1) << "\" stroke=\"" << r.colour << "\" stroke-dasharray=\"5,4\"/>\n";
+        o << "<text x=\"" << formatFixed(left + W - 4, 1) << "\" y=\"" << formatFixed(Y(r.value) - 4, 1) << "\" text-anchor=\"end\" fill=\"" << r.colour
           << "\">" << htmlEscape(r.label) << "</text>\n";
     }
     int vIndex = 0; // labels of successive lines are staggered so they do not overlap
     for (const auto& r : s.vLines) {
         if (!std::isfinite(r.value) || r.value < x0 || r.value > x1) continue;
-        o << "<line x1=\"" << px(X(r.value)) << "\" x2=\"" << px(X(r.value)) << "\" y1=\"" << px(top) << "\" y2=\""
-          << px(top + H) << "\" stroke=\"" << r.colour << "\" stroke-dasharray=\"5,4\"/>\n";
+        o << "<line x1=\"" << formatFixed(X(r.value), 1) << "\" x2=\"" << formatFixed(X(r.value), 1) << "\" y1=\"" << formatFixed(top, 1) << "\" y2=\""
+          << formatFixed(top + H, 1) << "\" stroke=\"" << r.colour << "\" stroke-dasharray=\"5,4\"/>\n";
         const double ty = s.vLabelsTop ? top + 14 + 15 * vIndex : top + H - 6 - 15 * vIndex;
-        o << "<text x=\"" << px(X(r.value) - 4) << "\" y=\"" << px(ty) << "\" text-anchor=\"end\" fill=\"" << r.colour
+        o << "<text x=\"" << formatFixed(X(r.value) - 4, 1) << "\" y=\"" << formatFixed(ty, 1) << "\" text-anchor=\"end\" fill=\"" << r.colour
           << "\">" << htmlEscape(r.label) << "</text>\n";
         ++vIndex;
     }
 
     // Frame, axis labels, legend.
-    o << "<rect x=\"" << px(left) << "\" y=\"" << px(top) << "\" width=\"" << px(W) << "\" height=\"" << px(H)
+    o << "<rect x=\"" << formatFixed(left, 1) << "\" y=\"" << formatFixed(top, 1) << "\" width=\"" << formatFixed(W, 1) << "\" height=\"" << formatFixed(H, 1)
       << "\" fill=\"none\" stroke=\"black\"/>\n";
-    o << "<text x=\"" << px(left + 0.5 * W) << "\" y=\"" << px(s.height - 12) << "\" text-anchor=\"middle\">"
+    o << "<text x=\"" << formatFixed(left + 0.5 * W, 1) << "\" y=\"" << formatFixed(s.height - 12, 1) << "\" text-anchor=\"middle\">"
       << htmlEscape(s.xLabel) << "</text>\n";
-    o << "<text transform=\"translate(16," << px(top + 0.5 * H) << ") rotate(-90)\" text-anchor=\"middle\">"
+    o << "<text transform=\"translate(16," << formatFixed(top + 0.5 * H, 1) << ") rotate(-90)\" text-anchor=\"middle\">"
       << htmlEscape(s.yLabel) << "</text>\n";
     double ly = top + 14;
     for (const PlotSeries& p : s.series) {
         if (p.label.empty()) continue;
         const double lx = left + W + 12;
         if (p.kind == PlotSeries::BARS)
-          o << "<rect x=\"" << px(lx) << "\" y=\"" << px(ly - 8) << "\" width=\"18\" height=\"9\" fill=\"" << p.colour << "\"/>\n";
+          o << "<rect x=\"" << formatFixed(lx, 1) << "\" y=\"" << formatFixed(ly - 8, 1) << "\" width=\"18\" height=\"9\" fill=\"" << p.colour << "\"/>\n";
         else
-          o << "<line x1=\"" << px(lx) << "\" x2=\"" << px(lx + 18) << "\" y1=\"" << px(ly - 4) << "\" y2=\"" << px(ly - 4)
+          o << "<line x1=\"" << formatFixed(lx, 1) << "\" x2=\"" << formatFixed(lx + 18, 1) << "\" y1=\"" << formatFixed(ly - 4, 1) << "\" y2=\"" << formatFixed(ly - 4, 1)
             << "\" stroke=\"" << p.colour << "\" stroke-width=\"2\"" << (p.dashed ? " stroke-dasharray=\"6,4\"" : "") << "/>\n";
-        o << "<text x=\"" << px(lx + 24) << "\" y=\"" << px(ly) << "\">" << htmlEscape(p.label) << "</text>\n";
+        o << "<text x=\"" << formatFixed(lx + 24, 1) << "\" y=\"" << formatFixed(ly, 1) << "\">" << htmlEscape(p.label) << "</text>\n";
         ly += 16;
     }
     o << "</svg>\n";

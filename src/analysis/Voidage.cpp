@@ -34,13 +34,6 @@ double centre(double n, double c, double h) { return (n + c) * h; }
 
 } // namespace
 
-std::string formatNumber(double v, int digits)
-{
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
-}
-
 namespace {
 
 void checkGeometry(const BedGeometry& g, const AnalysisParams& p)

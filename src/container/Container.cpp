@@ -9,10 +9,10 @@
 /// and the sample heights are computed exactly as the default does, z0 + double(k) * dz.
 #include <vdbpack/container/Container.h>
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <utility>
 
 namespace vdbpack {
@@ -25,20 +25,12 @@ constexpr double PI = 3.14159265358979323846;
 /// Height (mm) of sample k of a vertical line; the one expression every path uses.
 inline double sampleZ(double z0, double dz, int k) { return z0 + double(k) * dz; }
 
-/// Format a length for an error message or a description ("51.5", "0.2", "nan").
-std::string fmt(double v)
-{
-    std::ostringstream os;
-    os << v;
-    return os.str();
-}
-
 /// @throws GeometryError unless @a value is a finite length > 0 (mm)
 void requirePositive(const char* owner, const char* name, double value)
 {
     if (!std::isfinite(value) || !(value > 0.0)) {
         throw GeometryError(std::string(owner) + ": " + name +
-                            " must be a positive finite length in mm, got " + fmt(value));
+                            " must be a positive finite length in mm, got " + formatNumber(value));
     }
 }
 
@@ -121,7 +113,6 @@ Column::Column(double innerDiameter, double height, double wallThickness,
     : mD(innerDiameter), mHeight(height), mWall(wallThickness), mBase(baseThickness),
       mTubes(std::move(tubes))
 {
-    using detail::fmt;
     detail::requirePositive("column", "inner diameter", mD);
     detail::requirePositive("column", "height", mHeight);
     detail::requirePositive("column", "wall thickness", mWall);
@@ -132,19 +123,19 @@ Column::Column(double innerDiameter, double height, double wallThickness,
         const Tube& t = mTubes[i];
         const std::string name = "column: tube " + std::to_string(i + 1);
         if (!std::isfinite(t.x) || !std::isfinite(t.y)) {
-            throw GeometryError(name + " has a non-finite centre (" + fmt(t.x) + ", " +
-                                fmt(t.y) + ") mm");
+            throw GeometryError(name + " has a non-finite centre (" + formatNumber(t.x) + ", " +
+                                formatNumber(t.y) + ") mm");
         }
         if (!std::isfinite(t.diameter) || !(t.diameter > 0.0)) {
-            throw GeometryError(name + " at (" + fmt(t.x) + ", " + fmt(t.y) +
+            throw GeometryError(name + " at (" + formatNumber(t.x) + ", " + formatNumber(t.y) +
                                 ") mm: diameter must be a positive finite length in mm, got " +
-                                fmt(t.diameter));
+                                formatNumber(t.diameter));
         }
         // Tube inside the column, not touching the wall
         if (detail::axisDistance(t.x, t.y) + 0.5 * t.diameter >= R) {
-            throw GeometryError(name + " at (" + fmt(t.x) + ", " + fmt(t.y) +
-                                ") mm with diameter " + fmt(t.diameter) +
-                                " mm reaches outside the column (inner radius " + fmt(R) +
+            throw GeometryError(name + " at (" + formatNumber(t.x) + ", " + formatNumber(t.y) +
+                                ") mm with diameter " + formatNumber(t.diameter) +
+                                " mm reaches outside the column (inner radius " + formatNumber(R) +
                                 " mm)");
         }
         // No two tubes overlapping or touching
@@ -152,12 +143,12 @@ Column::Column(double innerDiameter, double height, double wallThickness,
             const Tube& u = mTubes[j];
             const double dist = std::hypot(t.x - u.x, t.y - u.y);
             if (dist <= 0.5 * (t.diameter + u.diameter)) {
-                throw GeometryError(name + " at (" + fmt(t.x) + ", " + fmt(t.y) +
-                                    ") mm with diameter " + fmt(t.diameter) +
+                throw GeometryError(name + " at (" + formatNumber(t.x) + ", " + formatNumber(t.y) +
+                                    ") mm with diameter " + formatNumber(t.diameter) +
                                     " mm overlaps or touches tube " + std::to_string(j + 1) +
-                                    " at (" + fmt(u.x) + ", " + fmt(u.y) +
-                                    ") mm with diameter " + fmt(u.diameter) +
-                                    " mm (centre distance " + fmt(dist) + " mm)");
+                                    " at (" + formatNumber(u.x) + ", " + formatNumber(u.y) +
+                                    ") mm with diameter " + formatNumber(u.diameter) +
+                                    " mm (centre distance " + formatNumber(dist) + " mm)");
             }
         }
     }
@@ -165,18 +156,17 @@ Column::Column(double innerDiameter, double height, double wallThickness,
 
 std::string Column::describe() const
 {
-    using detail::fmt;
     std::ostringstream os;
-    os << "column: inner diameter " << fmt(mD) << " mm, height " << fmt(mHeight)
-       << " mm, wall " << fmt(mWall) << " mm, base " << fmt(mBase) << " mm";
+    os << "column: inner diameter " << formatNumber(mD) << " mm, height " << formatNumber(mHeight)
+       << " mm, wall " << formatNumber(mWall) << " mm, base " << formatNumber(mBase) << " mm";
     if (mTubes.empty()) {
         os << ", no tubes";
     } else {
         os << ", " << mTubes.size() << (mTubes.size() == 1 ? " tube:" : " tubes:");
         for (size_t i = 0; i < mTubes.size(); ++i) {
             const Tube& t = mTubes[i];
-            os << (i ? "; " : " ") << fmt(t.diameter) << " mm at (" << fmt(t.x) << ", "
-               << fmt(t.y) << ")";
+            os << (i ? "; " : " ") << formatNumber(t.diameter) << " mm at (" << formatNumber(t.x) << ", "
+               << formatNumber(t.y) << ")";
         }
     }
     return os.str();
@@ -265,9 +255,8 @@ BoxContainer::BoxContainer(double sizeX, double sizeY, double height, double wal
 
 std::string BoxContainer::describe() const
 {
-    using detail::fmt;
-    return "box: interior " + fmt(mSx) + " x " + fmt(mSy) + " x " + fmt(mSz) + " mm, wall " +
-           fmt(mWall) + " mm, base " + fmt(mBase) + " mm";
+    return "box: interior " + formatNumber(mSx) + " x " + formatNumber(mSy) + " x " + formatNumber(mSz) + " mm, wall " +
+           formatNumber(mWall) + " mm, base " + formatNumber(mBase) + " mm";
 }
 
 bool BoxContainer::isObstacle(const Vec3d& p) const

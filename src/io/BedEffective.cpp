@@ -62,8 +62,8 @@ void geometryToml(const GeometrySpec& spec, const GeometryType& type, std::ostri
         if (k.type == ValueType::Tubes) {
             os << "[";
             for (const Tube& t : spec.tubes) {
-                os << "\n  { x = " << formatNumber(t.x) << ", y = " << formatNumber(t.y)
-                   << ", diameter = " << formatNumber(t.diameter) << " },";
+                os << "\n  { x = " << tomlNumber(t.x) << ", y = " << tomlNumber(t.y)
+                   << ", diameter = " << tomlNumber(t.diameter) << " },";
             }
             os << (spec.tubes.empty() ? "]" : "\n]") << comment(k.unit) << "\n";
         } else if (k.type == ValueType::Path) {
@@ -71,7 +71,7 @@ void geometryToml(const GeometrySpec& spec, const GeometryType& type, std::ostri
         } else if (k.type == ValueType::Integer) {
             os << int64_t(spec.number(k.key)) << comment(k.unit) << "\n";
         } else {
-            os << formatNumber(spec.number(k.key)) << comment(k.unit) << "\n";
+            os << tomlNumber(spec.number(k.key)) << comment(k.unit) << "\n";
         }
     }
 }
@@ -166,7 +166,7 @@ std::string effectiveBedToml(const Bed& bed)
            << quoteString(t || !k.shape ? spec.type : k.shape->kind()) << "\n";
         if (t) geometryToml(spec, *t, os);
         if (k.count > 0) os << "count = " << k.count << "\n";
-        else os << "fraction = " << formatNumber(k.fraction) << "\n";
+        else os << "fraction = " << tomlNumber(k.fraction) << "\n";
     }
 
     optionsToml(bed, "feed", os);

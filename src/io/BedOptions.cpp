@@ -390,24 +390,6 @@ std::string typeNames(const std::vector<GeometryType>& types, bool quoted)
     return s;
 }
 
-std::string formatNumber(double v)
-{
-    if (std::isnan(v)) return "nan";
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    char buf[64];
-    auto res = std::to_chars(buf, buf + sizeof(buf), v);
-    std::string s(buf, res.ptr);
-    if (s.find_first_of(".eE") == std::string::npos) s += ".0";
-    return s;
-}
-
-std::string shortNumber(double v)
-{
-    std::string n = formatNumber(v);
-    if (n.size() > 2 && n.compare(n.size() - 2, 2, ".0") == 0) n.resize(n.size() - 2);
-    return n;
-}
-
 std::string quoteString(const std::string& s)
 {
     std::string out = "\"";
@@ -433,7 +415,7 @@ std::string quoteString(const std::string& s)
 
 std::string nodeText(const toml::node& node)
 {
-    if (auto v = node.as_floating_point()) return formatNumber(v->get());
+    if (auto v = node.as_floating_point()) return tomlNumber(v->get());
     if (auto v = node.as_integer()) return std::to_string(v->get());
     if (auto v = node.as_string()) return quoteString(v->get());
     if (auto v = node.as_boolean()) return v->get() ? "true" : "false";
@@ -446,9 +428,9 @@ std::string nodeText(const toml::node& node)
 std::string valueText(ValueType type, const Value& v)
 {
     switch (type) {
-    case ValueType::Number: return formatNumber(v.number);
+    case ValueType::Number: return tomlNumber(v.number);
     case ValueType::Integer: return std::to_string(v.integer);
-    case ValueType::NumberOrAuto: return v.number > 0 ? formatNumber(v.number) : "\"auto\"";
+    case ValueType::NumberOrAuto: return v.number > 0 ? tomlNumber(v.number) : "\"auto\"";
     case ValueType::Text:
     case ValueType::Choice:
     case ValueType::Path: return quoteString(v.text);

@@ -6,6 +6,7 @@
 /// no key, default or range is written down anywhere else.
 #pragma once
 
+#include <vdbpack/Format.h>
 #include <vdbpack/io/BedFile.h>
 
 #include <toml++/toml.h>
@@ -108,11 +109,6 @@ const GeometryKey* findKey(const std::vector<GeometryKey>& keys, const std::stri
 /// @return "sphere, cylinder, ..." (names quoted when @a quoted)
 std::string typeNames(const std::vector<GeometryType>& types, bool quoted = true);
 
-/// @return the shortest text that reads back as the same double, always with a
-///         decimal point or exponent so TOML reads it as a float ("103.0", "0.2")
-std::string formatNumber(double v);
-/// @return a number for messages and help: formatNumber() without a trailing ".0"
-std::string shortNumber(double v);
 /// @return @a s as a TOML basic string, quotes and escapes included
 std::string quoteString(const std::string& s);
 /// @return a short rendering of a TOML node for messages ("12.7", "\"ring\"", "[...]")

@@ -3,6 +3,7 @@
 #include <vdbpack/io/PackOutput.h>
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/Version.h>
 #include <vdbpack/Files.h>
 #include <vdbpack/io/PelletsCsv.h>
@@ -25,13 +26,6 @@ namespace fs = std::filesystem;
 namespace vdbpack {
 
 namespace {
-
-std::string fmt(double v)
-{
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.17g", v);
-    return buf;
-}
 
 const char* statusName(PelletStatus s)
 {
@@ -114,11 +108,11 @@ std::map<std::string, std::string> bedVdbMetadata(const Bed& bed)
     m[vdbkeys::BED_FILE] = bed.sourceText;
     m[vdbkeys::BED_FILE_PATH] = bed.sourcePath;
     m[vdbkeys::EFFECTIVE_BED] = effectiveBedToml(bed);
-    m[vdbkeys::PELLET_DIAMETER_DPV_MM] = fmt(bed.pelletDiameter());
+    m[vdbkeys::PELLET_DIAMETER_DPV_MM] = formatNumber(bed.pelletDiameter(), 17);
     m[vdbkeys::CONTAINER_KIND] = bed.container->kind();
     m[vdbkeys::CONTAINER_TEXT] = bed.container->describe();
-    m[vdbkeys::CONTAINER_INNER_RADIUS_MM] = fmt(bed.container->innerRadius());
-    m[vdbkeys::CONTAINER_HEIGHT_MM] = fmt(bed.container->height());
+    m[vdbkeys::CONTAINER_INNER_RADIUS_MM] = formatNumber(bed.container->innerRadius(), 17);
+    m[vdbkeys::CONTAINER_HEIGHT_MM] = formatNumber(bed.container->height(), 17);
     nlohmann::json tubes = nlohmann::json::array();
     for (const Tube& t : bed.container->tubes()) tubes.push_back({{"x", t.x}, {"y", t.y}, {"diameter", t.diameter}});
     m[vdbkeys::CONTAINER_TUBES] = tubes.dump();

@@ -4,6 +4,7 @@
 #include <vdbpack/io/SurfaceExport.h>
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
@@ -52,13 +53,6 @@ using openvdb::Coord;
 using openvdb::Vec3s;
 using openvdb::Vec3I;
 using openvdb::Vec4I;
-
-std::string mm(double v)
-{
-    char b[32];
-    std::snprintf(b, sizeof b, "%.4g", v);
-    return b;
-}
 
 /// Samples per voxel edge of the body-frame coverage.
 constexpr int SUB = 4;
@@ -353,20 +347,20 @@ PartMesh exportSurface(const Bed& bed, const std::vector<PelletRecord>& pellets,
     const double h = opt.voxelSize > 0 ? opt.voxelSize : minWidth / 40.0;
     report.voxelSize = h;
     if (minWidth / h < 8.0)
-        throw ExportError("--voxel-size " + mm(h) + " mm is too coarse for the smallest pellet (" + mm(minWidth) +
-                          " mm across: " + mm(minWidth / h) + " voxels; at least 8 are needed, 40 give a surface within "
-                          "about 0.5 % of its volume): use at most " + mm(minWidth / 8.0) + " mm");
+        throw ExportError("--voxel-size " + formatNumber(h, 4) + " mm is too coarse for the smallest pellet (" + formatNumber(minWidth, 4) +
+                          " mm across: " + formatNumber(minWidth / h, 4) + " voxels; at least 8 are needed, 40 give a surface within "
+                          "about 0.5 % of its volume): use at most " + formatNumber(minWidth / 8.0, 4) + " mm");
     if (!(opt.adaptivity >= 0 && opt.adaptivity <= 1))
-        throw ExportError("--adaptivity must lie in [0, 1], got " + mm(opt.adaptivity));
+        throw ExportError("--adaptivity must lie in [0, 1], got " + formatNumber(opt.adaptivity, 4));
     const double tol = opt.tolerance > 0 ? opt.tolerance : bed.voxelSize;
     const double gap = opt.gap > 0 ? opt.gap : 2 * h;
     const double shrink = opt.shrink > 0 ? opt.shrink : h;
     if (opt.contacts == ContactTreatment::Bridges) {
         if (!(opt.bridgeRatio > 0 && opt.bridgeRatio < 1))
-            throw ExportError("--bridge-ratio must lie in (0, 1), got " + mm(opt.bridgeRatio));
+            throw ExportError("--bridge-ratio must lie in (0, 1), got " + formatNumber(opt.bridgeRatio, 4));
         if (opt.bridgeRatio * minDpv < 2 * h)
-            throw ExportError("--bridge-ratio " + mm(opt.bridgeRatio) + " gives bridges of " + mm(opt.bridgeRatio * minDpv) +
-                              " mm, under 2 export voxels (" + mm(2 * h) + " mm): raise --bridge-ratio or lower --voxel-size");
+            throw ExportError("--bridge-ratio " + formatNumber(opt.bridgeRatio, 4) + " gives bridges of " + formatNumber(opt.bridgeRatio * minDpv, 4) +
+                              " mm, under 2 export voxels (" + formatNumber(2 * h, 4) + " mm): raise --bridge-ratio or lower --voxel-size");
     }
     const ContainerSdf box = containerSdf(bed);
     if (opt.what == ExportWhat::Fluid && box.kind == ContainerSdf::Other)
@@ -582,7 +576,7 @@ PartMesh exportSurface(const Bed& bed, const std::vector<PelletRecord>& pellets,
         report.z0 = z0;
         report.z1 = z1;
         if (!(z1 > z0 + 2 * h))
-            throw ExportError("--z1 (" + mm(z1) + " mm) must lie above --z0 (" + mm(z0) + " mm) by more than 2 export voxels");
+            throw ExportError("--z1 (" + formatNumber(z1, 4) + " mm) must lie above --z0 (" + formatNumber(z0, 4) + " mm) by more than 2 export voxels");
         const double R = box.kind == ContainerSdf::Column ? box.radius : 0.5 * std::hypot(box.sx, box.sy);
         auto regionSdf = [&](const Vec3d& p) { return std::max({box.lateral(p.x(), p.y()), z0 - p.z(), p.z() - z1}); };
         FloatGrid::Ptr region = levelSetFromSdf(h, band, toIndex(Vec3d(-R, -R, z0), h, int(band) + 1, -1),

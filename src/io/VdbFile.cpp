@@ -4,6 +4,7 @@
 #include <vdbpack/io/VdbFile.h>
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/Version.h>
 #include <vdbpack/Files.h>
 
@@ -34,13 +35,6 @@ using vdbkeys::VERSION;
 using vdbkeys::GRID_VERSION;
 using vdbkeys::GRID_VOXEL_SIZE_MM;
 
-std::string formatDouble(double v)
-{
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-    return std::string(buf, res.ptr);
-}
-
 /// @return a shallow copy of @a grid (sharing its tree) named @a name, with the per-grid
 ///         vdbpack metadata; the caller's grid is left untouched
 template <typename GridT>
@@ -57,8 +51,8 @@ openvdb::GridBase::Ptr gridForWriting(const typename GridT::Ptr& grid, const cha
 std::string metadataText(const openvdb::Metadata& meta)
 {
     if (auto* s = dynamic_cast<const openvdb::StringMetadata*>(&meta)) return s->value();
-    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&meta)) return formatDouble(d->value());
-    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&meta)) return formatDouble(f->value());
+    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&meta)) return formatNumber(d->value(), 17);
+    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&meta)) return formatNumber(f->value(), 17);
     if (auto* b = dynamic_cast<const openvdb::BoolMetadata*>(&meta)) return b->value() ? "true" : "false";
     return meta.str(); // integers, vectors, ...
 }
@@ -117,7 +111,7 @@ void writeBedVdb(const std::string& path, const BedVdb& bed)
     initOpenVdb();
     if (!(bed.voxelSize > 0) || !std::isfinite(bed.voxelSize))
         throw IoError("cannot write " + path + ": the voxel size must be a positive number of mm, got " +
-                      formatDouble(bed.voxelSize));
+                      formatNumber(bed.voxelSize, 17));
 
     // Grids under their canonical names (shallow copies: the trees are shared, not copied).
     openvdb::GridCPtrVec grids;
@@ -214,7 +208,7 @@ BedVdb readBedVdb(const std::string& path)
             hGrid = g->getName();
         } else if (std::abs(gh - h) > 1e-9 * h) {
             throw IoError("cannot read " + path + ": grid \"" + g->getName() + "\" has voxel size " +
-                          formatDouble(gh) + " but grid \"" + hGrid + "\" has " + formatDouble(h));
+                          formatNumber(gh, 17) + " but grid \"" + hGrid + "\" has " + formatNumber(h, 17));
         }
     }
     bed.voxelSize = h;
@@ -229,8 +223,8 @@ BedVdb readBedVdb(const std::string& path)
                     throw IoError("cannot read " + path + ": metadata voxel_size has type " +
                                   it->second->typeName() + ", expected double");
                 if (std::abs(d->value() - h) > 1e-9 * h)
-                    throw IoError("cannot read " + path + ": metadata voxel_size " + formatDouble(d->value()) +
-                                  " differs from the voxel size " + formatDouble(h) + " of the grids");
+                    throw IoError("cannot read " + path + ": metadata voxel_size " + formatNumber(d->value(), 17) +
+                                  " differs from the voxel size " + formatNumber(h, 17) + " of the grids");
                 bed.voxelSize = d->value();
                 continue;
             }

@@ -9,12 +9,12 @@
 #include <vdbpack/shape/AnalyticShapes.h>
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace vdbpack {
 
@@ -54,18 +54,11 @@ Scratch& scratch()
     return s;
 }
 
-std::string num(double v)
-{
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
 /// Throw unless @a value is a positive finite length.
 void requirePositive(const std::string& who, const char* param, double value)
 {
     if (!(std::isfinite(value) && value > 0)) {
-        throw GeometryError(who + ": " + param + " " + num(value) +
+        throw GeometryError(who + ": " + param + " " + formatNumber(value) +
                             " mm must be a positive finite length");
     }
 }
@@ -125,7 +118,7 @@ void sortByStart(It first, It last)
 
 Sphere::Sphere(double diameter) : mD(diameter) { requirePositive("sphere", "diameter", diameter); }
 
-std::string Sphere::describe() const { return "sphere d " + num(mD) + " mm"; }
+std::string Sphere::describe() const { return "sphere d " + formatNumber(mD) + " mm"; }
 
 double Sphere::volume() const { return PI * mD * mD * mD / 6.0; }
 
@@ -165,16 +158,16 @@ Cylinder::Cylinder(double diameter, double height, std::vector<Hole> holes)
         const Hole& hk = mHoles[k];
         const std::string tag = who + ": hole " + std::to_string(k + 1);
         if (!(std::isfinite(hk.x) && std::isfinite(hk.y))) {
-            throw GeometryError(tag + ": centre (" + num(hk.x) + ", " + num(hk.y) +
+            throw GeometryError(tag + ": centre (" + formatNumber(hk.x) + ", " + formatNumber(hk.y) +
                                 ") mm must be finite");
         }
         requirePositive(tag, "diameter", hk.diameter);
         const double reach = std::hypot(hk.x, hk.y) + 0.5 * hk.diameter;
         if (!(reach < r)) {
-            throw GeometryError(tag + " (diameter " + num(hk.diameter) + " mm, centre " +
-                                num(std::hypot(hk.x, hk.y)) + " mm off the axis) reaches " +
-                                num(reach) + " mm from the axis, beyond the outer radius " +
-                                num(r) + " mm (diameter " + num(diameter) + " mm)");
+            throw GeometryError(tag + " (diameter " + formatNumber(hk.diameter) + " mm, centre " +
+                                formatNumber(std::hypot(hk.x, hk.y)) + " mm off the axis) reaches " +
+                                formatNumber(reach) + " mm from the axis, beyond the outer radius " +
+                                formatNumber(r) + " mm (diameter " + formatNumber(diameter) + " mm)");
         }
         for (size_t m = 0; m < k; ++m) {
             const Hole& hm = mHoles[m];
@@ -183,9 +176,9 @@ Cylinder::Cylinder(double diameter, double height, std::vector<Hole> holes)
             if (!(gap > 0)) {
                 throw GeometryError(tag + " overlaps or touches hole " + std::to_string(m + 1) +
                                     " (centre distance " +
-                                    num(std::hypot(hk.x - hm.x, hk.y - hm.y)) +
-                                    " mm, radii " + num(0.5 * hk.diameter) + " + " +
-                                    num(0.5 * hm.diameter) + " mm)");
+                                    formatNumber(std::hypot(hk.x - hm.x, hk.y - hm.y)) +
+                                    " mm, radii " + formatNumber(0.5 * hk.diameter) + " + " +
+                                    formatNumber(0.5 * hm.diameter) + " mm)");
             }
         }
     }
@@ -200,17 +193,17 @@ std::string Cylinder::kind() const
 
 std::string Cylinder::describe() const
 {
-    const std::string dims = "d " + num(mD) + " mm x h " + num(mH) + " mm";
+    const std::string dims = "d " + formatNumber(mD) + " mm x h " + formatNumber(mH) + " mm";
     if (mHoles.empty()) return "solid cylinder " + dims;
     const std::string k = kind();
-    if (k == "ring") return "ring " + dims + ", hole " + num(mHoles[0].diameter) + " mm";
+    if (k == "ring") return "ring " + dims + ", hole " + formatNumber(mHoles[0].diameter) + " mm";
     bool same = true;
     for (const Hole& hole : mHoles) same = same && hole.diameter == mHoles[0].diameter;
     std::string s = "multi-hole cylinder " + dims + ", " + std::to_string(mHoles.size()) +
                     (mHoles.size() == 1 ? " hole" : " holes");
-    if (same) return s + " of " + num(mHoles[0].diameter) + " mm";
+    if (same) return s + " of " + formatNumber(mHoles[0].diameter) + " mm";
     s += " (";
-    for (size_t k = 0; k < mHoles.size(); ++k) s += (k ? ", " : "") + num(mHoles[k].diameter);
+    for (size_t k = 0; k < mHoles.size(); ++k) s += (k ? ", " : "") + formatNumber(mHoles[k].diameter);
     return s + " mm)";
 }
 
@@ -302,8 +295,8 @@ std::shared_ptr<Cylinder> makeRing(double diameter, double height, double holeDi
     requirePositive("ring", "height", height);
     requirePositive("ring", "hole_diameter", holeDiameter);
     if (!(holeDiameter < diameter)) {
-        throw GeometryError("ring: hole_diameter " + num(holeDiameter) +
-                            " mm must be smaller than diameter " + num(diameter) + " mm");
+        throw GeometryError("ring: hole_diameter " + formatNumber(holeDiameter) +
+                            " mm must be smaller than diameter " + formatNumber(diameter) + " mm");
     }
     return std::make_shared<Cylinder>(diameter, height,
                                       std::vector<Cylinder::Hole>{{0.0, 0.0, holeDiameter}});
@@ -320,22 +313,22 @@ std::shared_ptr<Cylinder> makeMultiHole(double diameter, double height, int coun
                             " must be at least 1");
     }
     if (!(std::isfinite(pitchRadius) && pitchRadius >= 0)) {
-        throw GeometryError("multihole: pitch_radius " + num(pitchRadius) +
+        throw GeometryError("multihole: pitch_radius " + formatNumber(pitchRadius) +
                             " mm must be a finite length >= 0");
     }
     if (!(pitchRadius + 0.5 * holeDiameter < 0.5 * diameter)) {
-        throw GeometryError("multihole: holes of hole_diameter " + num(holeDiameter) +
-                            " mm on pitch_radius " + num(pitchRadius) + " mm reach " +
-                            num(pitchRadius + 0.5 * holeDiameter) +
-                            " mm from the axis, beyond the outer radius " + num(0.5 * diameter) +
-                            " mm (diameter " + num(diameter) + " mm)");
+        throw GeometryError("multihole: holes of hole_diameter " + formatNumber(holeDiameter) +
+                            " mm on pitch_radius " + formatNumber(pitchRadius) + " mm reach " +
+                            formatNumber(pitchRadius + 0.5 * holeDiameter) +
+                            " mm from the axis, beyond the outer radius " + formatNumber(0.5 * diameter) +
+                            " mm (diameter " + formatNumber(diameter) + " mm)");
     }
     if (count > 1) {
         const double spacing = 2.0 * pitchRadius * std::sin(PI / count);
         if (!(spacing > holeDiameter)) {
             throw GeometryError("multihole: " + std::to_string(count) + " holes of hole_diameter " +
-                                num(holeDiameter) + " mm on pitch_radius " + num(pitchRadius) +
-                                " mm overlap (centre spacing " + num(spacing) + " mm)");
+                                formatNumber(holeDiameter) + " mm on pitch_radius " + formatNumber(pitchRadius) +
+                                " mm overlap (centre spacing " + formatNumber(spacing) + " mm)");
         }
     }
     std::vector<Cylinder::Hole> holes(static_cast<size_t>(count));
@@ -371,15 +364,15 @@ LobedExtrudate::LobedExtrudate(int lobes, double lobeDiameter, double length, do
     requirePositive(who, "lobe_diameter", lobeDiameter);
     requirePositive(who, "length", length);
     if (std::isnan(centreRadius) || std::isinf(centreRadius)) {
-        throw GeometryError(who + ": centre_radius " + num(centreRadius) +
+        throw GeometryError(who + ": centre_radius " + formatNumber(centreRadius) +
                             " mm must be finite (<= 0 selects touching lobes)");
     }
     if (centreRadius <= 0) mRc = lobeDiameter / (2.0 * std::sin(PI / lobes));
     // Lowest centre radius for which a lobe stays within its own two polygon edges.
     const double minRc = lobes == 3 ? lobeDiameter / 3.0 : lobeDiameter / (2.0 * std::sqrt(2.0));
     if (mRc < minRc) {
-        throw GeometryError(who + ": centre_radius " + num(mRc) + " mm is too small for lobe_diameter " +
-                            num(lobeDiameter) + " mm (at least " + num(minRc) +
+        throw GeometryError(who + ": centre_radius " + formatNumber(mRc) + " mm is too small for lobe_diameter " +
+                            formatNumber(lobeDiameter) + " mm (at least " + formatNumber(minRc) +
                             " mm: the lobes would reach across the core)");
     }
 }
@@ -388,8 +381,8 @@ std::string LobedExtrudate::kind() const { return mLobes == 3 ? "trilobe" : "qua
 
 std::string LobedExtrudate::describe() const
 {
-    return kind() + " lobe d " + num(mDl) + " mm, centre radius " + num(mRc) + " mm, length " +
-           num(mL) + " mm";
+    return kind() + " lobe d " + formatNumber(mDl) + " mm, centre radius " + formatNumber(mRc) + " mm, length " +
+           formatNumber(mL) + " mm";
 }
 
 namespace {
