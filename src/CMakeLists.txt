@@ -18,6 +18,8 @@ add_library(vdbpack STATIC
   io/BedOptions.cpp
   io/PelletsCsv.cpp
   io/VdbFile.cpp
+  io/AnalyzeVdb.cpp
+  io/AnalyzePoses.cpp
   io/PackOutput.cpp
   io/Replicates.cpp
   io/SurfaceExport.cpp
@@ -35,7 +37,7 @@ add_library(vdbpack STATIC
   packing/Commit.cpp
   packing/Feeder.cpp
   packing/Packer.cpp
-  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/AnalyzeBed.cpp analysis/PoseBed.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp
+  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp
 )
 add_library(vdbpack::vdbpack ALIAS vdbpack)
 target_include_directories(vdbpack

@@ -11,6 +11,8 @@ add_executable(vdbpack_tests
   grid/VoxelSetTest.cpp
   io/BedFileTest.cpp
   io/VdbFileTest.cpp
+  io/AnalyzeVdbTest.cpp
+  io/AnalyzePosesTest.cpp
   io/PelletsCsvTest.cpp
   io/ReplicatesTest.cpp
   io/SurfaceExportTest.cpp
@@ -19,7 +21,7 @@ add_executable(vdbpack_tests
   packing/OccupancyTest.cpp
   packing/MotionModelTest.cpp
   packing/SupportTest.cpp
-  analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalyzeBedTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp analysis/PoseBedTest.cpp
+  analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp
   cli/CliTest.cpp cli/ValidationSmokeTest.cpp
 )
 target_include_directories(vdbpack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)

@@ -20,6 +20,7 @@ inline constexpr const char* BED_FILE = "bed_file";               ///< the bed f
 inline constexpr const char* BED_FILE_PATH = "bed_file_path";     ///< where it was read from
 inline constexpr const char* EFFECTIVE_BED = "effective_bed";     ///< the bed with overrides, every key explicit (TOML)
 inline constexpr const char* PELLET_DIAMETER_DPV_MM = "pellet_diameter_dpv_mm"; ///< largest d_pv, mm
+inline constexpr const char* PELLET_DIAMETER_DPS_MM = "pellet_diameter_dps_mm"; ///< d_ps of the kind with the largest d_pv, mm
 inline constexpr const char* CONTAINER_KIND = "container_kind";   ///< "column", "box", "mesh"
 inline constexpr const char* CONTAINER_TEXT = "container";        ///< one line describing the container
 inline constexpr const char* CONTAINER_INNER_RADIUS_MM = "container_inner_radius_mm";

@@ -1,7 +1,7 @@
 /// @file analysis/GridMeasure.cpp
 /// @brief measureSolidGrid(): a grid as a SolidSource through the engine and the
 /// structure figures, then the pictures (two sections and the 3-D view).
-#include "analysis/GridMeasure.h"
+#include <vdbpack/analysis/GridMeasure.h>
 
 #include "analysis/GridSource.h"
 #include "analysis/Images.h"
@@ -10,9 +10,11 @@
 
 #include <chrono>
 
-namespace vdbpack::detail {
+namespace vdbpack {
 
 namespace {
+
+using namespace detail;
 
 
 template <typename GridT, typename ClassifierT>
@@ -84,4 +86,4 @@ VoidageResult measureSolidGrid(const openvdb::GridBase::Ptr& grid, const std::st
                         "; the solid must be an int32, float, double, bool or mask grid");
 }
 
-} // namespace vdbpack::detail
+} // namespace vdbpack

@@ -1,5 +1,5 @@
 /// @file analysis/Measure.h
-/// @brief The measuring engine behind analyzeBed() and analyzeLabels(): a source that
+/// @brief The measuring engine behind measureSolidGrid() and analyzeLabels(): a source that
 /// reports solid voxels chunk by chunk (from TBB worker threads) and the per-thread
 /// tally that bins them by axial layer and radial ring. Private to the library.
 #pragma once

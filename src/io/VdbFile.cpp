@@ -47,22 +47,12 @@ openvdb::GridBase::Ptr gridForWriting(const typename GridT::Ptr& grid, const cha
     return copy;
 }
 
-/// @return file metadata as text: strings as they are, numbers %.17g, booleans true/false
-std::string metadataText(const openvdb::Metadata& meta)
-{
-    if (auto* s = dynamic_cast<const openvdb::StringMetadata*>(&meta)) return s->value();
-    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&meta)) return formatNumber(d->value(), 17);
-    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&meta)) return formatNumber(f->value(), 17);
-    if (auto* b = dynamic_cast<const openvdb::BoolMetadata*>(&meta)) return b->value() ? "true" : "false";
-    return meta.str(); // integers, vectors, ...
-}
-
 /// Check that a grid's transform has one voxel edge on all three axes; @return the edge
 double uniformVoxelSize(const std::string& path, const openvdb::GridBase& grid)
 {
     const openvdb::Vec3d vs = grid.voxelSize();
     const double h = vs[0];
-    const double tol = 1e-9 * std::abs(h);
+    const double tol = VOXEL_SIZE_TOLERANCE * std::abs(h);
     if (!grid.transform().isLinear() || !grid.hasUniformVoxels() || std::abs(vs[1] - h) > tol ||
         std::abs(vs[2] - h) > tol || !(h > 0)) {
         char buf[160];
@@ -73,15 +63,11 @@ double uniformVoxelSize(const std::string& path, const openvdb::GridBase& grid)
     return h;
 }
 
-/// Read grid @a name of type GridT through its own io::File (so that grids can be read
-/// in parallel: OpenVDB decompresses with Blosc's thread-safe calls).
+/// Grid @a name of @a path as a GridT.
 template <typename GridT>
-typename GridT::Ptr readGrid(const std::string& path, const char* name)
+typename GridT::Ptr readTypedGrid(const std::string& path, const char* name)
 {
-    openvdb::io::File file(path);
-    file.open(/*delayLoad=*/false);
-    openvdb::GridBase::Ptr base = file.readGrid(name);
-    file.close();
+    openvdb::GridBase::Ptr base = readVdbGrid(path, name);
     auto grid = openvdb::gridPtrCast<GridT>(base);
     if (!grid)
         throw IoError("cannot read " + path + ": grid \"" + name + "\" has type " + base->valueType() +
@@ -105,6 +91,60 @@ void withIoErrors(const std::string& path, F&& f)
 }
 
 } // namespace
+
+std::string metadataText(const openvdb::Metadata& meta)
+{
+    if (auto* s = dynamic_cast<const openvdb::StringMetadata*>(&meta)) return s->value();
+    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&meta)) return formatNumber(d->value(), 17);
+    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&meta)) return formatNumber(f->value(), 17);
+    if (auto* b = dynamic_cast<const openvdb::BoolMetadata*>(&meta)) return b->value() ? "true" : "false";
+    return meta.str(); // integers, vectors, ...
+}
+
+const openvdb::GridBase* VdbHeader::grid(const std::string& name) const
+{
+    for (const openvdb::GridBase::Ptr& g : grids)
+        if (g && g->getName() == name) return g.get();
+    return nullptr;
+}
+
+VdbHeader readVdbHeader(const std::string& path)
+{
+    initOpenVdb();
+    // A readable regular file first, for a message better than OpenVDB's.
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) throw IoError("cannot read " + path + ": no such file");
+    if (std::filesystem::is_directory(path, ec)) throw IoError("cannot read " + path + ": it is a folder, not a .vdb file");
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
+        std::fclose(f);
+    } else {
+        throw IoError("cannot read " + path + ": " + std::strerror(errno));
+    }
+    VdbHeader hdr;
+    withIoErrors(path, [&] {
+        openvdb::io::File file(path);
+        file.open(/*delayLoad=*/false);
+        hdr.metadata = file.getMetadata();
+        openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
+        if (grids) hdr.grids.assign(grids->begin(), grids->end());
+        file.close();
+    });
+    if (!hdr.metadata) hdr.metadata = std::make_shared<openvdb::MetaMap>();
+    return hdr;
+}
+
+openvdb::GridBase::Ptr readVdbGrid(const std::string& path, const std::string& name)
+{
+    initOpenVdb();
+    openvdb::GridBase::Ptr grid;
+    withIoErrors(path, [&] {
+        openvdb::io::File file(path);
+        file.open(/*delayLoad=*/false);
+        grid = file.readGrid(name);
+        file.close();
+    });
+    return grid;
+}
 
 void writeBedVdb(const std::string& path, const BedVdb& bed)
 {
@@ -147,33 +187,11 @@ void writeBedVdb(const std::string& path, const BedVdb& bed)
 
 BedVdb readBedVdb(const std::string& path)
 {
-    initOpenVdb();
-
-    // A readable regular file first, for a message better than OpenVDB's.
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-        throw IoError("cannot read " + path + ": no such file");
-    if (std::filesystem::is_directory(path, ec))
-        throw IoError("cannot read " + path + ": it is a folder, not a .vdb file");
-    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
-        std::fclose(f);
-    } else {
-        throw IoError("cannot read " + path + ": " + std::strerror(errno));
-    }
-
     // Header, file metadata and the names of the grids.
+    const VdbHeader hdr = readVdbHeader(path);
     BedVdb bed;
-    openvdb::MetaMap::Ptr meta;
-    bool has[3] = {false, false, false};
-    withIoErrors(path, [&] {
-        openvdb::io::File file(path);
-        file.open(/*delayLoad=*/false);
-        meta = file.getMetadata();
-        has[0] = file.hasGrid(PELLET_ID);
-        has[1] = file.hasGrid(CONTAINER);
-        has[2] = file.hasGrid(DENSITY);
-        file.close();
-    });
+    const openvdb::MetaMap::Ptr& meta = hdr.metadata;
+    const bool has[3] = {hdr.grid(PELLET_ID) != nullptr, hdr.grid(CONTAINER) != nullptr, hdr.grid(DENSITY) != nullptr};
 
     // The grids in parallel; errors are rethrown in grid order, so the message does
     // not depend on the threads.
@@ -182,7 +200,7 @@ BedVdb readBedVdb(const std::string& path)
         using GridT = typename std::decay_t<decltype(target)>::element_type;
         if (!has[n]) return;
         try {
-            withIoErrors(path, [&] { target = readGrid<GridT>(path, name); });
+            target = readTypedGrid<GridT>(path, name);
         } catch (...) {
             errors[n] = std::current_exception();
         }
@@ -206,7 +224,7 @@ BedVdb readBedVdb(const std::string& path)
         if (hGrid.empty()) {
             h = gh;
             hGrid = g->getName();
-        } else if (std::abs(gh - h) > 1e-9 * h) {
+        } else if (std::abs(gh - h) > VOXEL_SIZE_TOLERANCE * h) {
             throw IoError("cannot read " + path + ": grid \"" + g->getName() + "\" has voxel size " +
                           formatNumber(gh, 17) + " but grid \"" + hGrid + "\" has " + formatNumber(h, 17));
         }
@@ -222,7 +240,7 @@ BedVdb readBedVdb(const std::string& path)
                 if (!d)
                     throw IoError("cannot read " + path + ": metadata voxel_size has type " +
                                   it->second->typeName() + ", expected double");
-                if (std::abs(d->value() - h) > 1e-9 * h)
+                if (std::abs(d->value() - h) > VOXEL_SIZE_TOLERANCE * h)
                     throw IoError("cannot read " + path + ": metadata voxel_size " + formatNumber(d->value(), 17) +
                                   " differs from the voxel size " + formatNumber(h, 17) + " of the grids");
                 bed.voxelSize = d->value();

@@ -6,6 +6,7 @@
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/Files.h>
+#include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <nlohmann/json.hpp>

@@ -8,6 +8,7 @@
 /// well under a second; the SIGINT test packs a slower bed for about two seconds.
 #include <vdbpack/Version.h>
 #include <vdbpack/io/BedFile.h>
+#include <vdbpack/io/VdbFile.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -376,6 +377,15 @@ TEST_F(CliTest, PackDemoWritesTheOutputFolder)
     EXPECT_NE(info.out.find("pellet_id  int32"), std::string::npos) << info;
     EXPECT_NE(info.out.find("container  bool"), std::string::npos) << info;
     EXPECT_NE(info.out.find("pellets    8,"), std::string::npos) << info;
+
+    // The pellet diameters travel in the .vdb's metadata: the demo's 6 x 6 mm cylinder has
+    // d_ps = 6 V / S = 3 d h / (2 h + d) = 6 mm and d_pv = (3 d^2 h / 2)^(1/3).
+    const vdbpack::BedVdb vdb = vdbpack::readBedVdb((out / "bed.vdb").string());
+    ASSERT_TRUE(vdb.metadata.count("pellet_diameter_dps_mm"));
+    EXPECT_NEAR(std::stod(vdb.metadata.at("pellet_diameter_dps_mm")), 6.0, 1e-12);
+    EXPECT_NEAR(std::stod(vdb.metadata.at("pellet_diameter_dpv_mm")), std::cbrt(1.5 * 36 * 6), 1e-12);
+    const json summary = readJson(out / "summary.json");
+    EXPECT_NEAR(summary["geometry"].value("dps_mm", 0.0), 6.0, 1e-12);
 }
 
 TEST_F(CliTest, ReplicatesPackOneFolderPerSeedAndAverageThem)

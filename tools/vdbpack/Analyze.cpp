@@ -6,8 +6,8 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
-#include <vdbpack/analysis/PoseBed.h>
 #include <vdbpack/analysis/Voidage.h>
+#include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/BedFile.h>
 
 #include <tbb/global_control.h>

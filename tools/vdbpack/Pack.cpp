@@ -4,6 +4,7 @@
 
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
+#include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
 #include <vdbpack/io/Replicates.h>

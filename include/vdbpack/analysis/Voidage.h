@@ -8,8 +8,9 @@
 /// vdbpack's lattice). Every count is by voxel centre inside the real cylinder: no
 /// bounding-box correction. Container walls and tubes are never solid.
 ///
-/// This header is free of OpenVDB: analyzeBed() reads the .vdb in the library, and
-/// analyzeLabels() takes the solid as a plain function so tests can feed synthetic beds.
+/// This header is free of OpenVDB: measureSolidGrid() (analysis/GridMeasure.h) measures
+/// a grid, io's analyzeBed() (io/Analyze.h) reads one from a .vdb, and analyzeLabels()
+/// takes the solid as a plain function so tests can feed synthetic beds.
 /// docs/analysis.md describes every figure, the automatic height rule and the outputs.
 #pragma once
 
@@ -22,7 +23,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -154,43 +154,7 @@ struct VoidageResult {
     double imageSeconds = 0;        ///< wall time of the images
 };
 
-/// Geometry given on the command line; set fields replace the file's metadata.
-struct GeometryOptions {
-    double columnDiameter = 0;             ///< inner diameter D (mm); 0 = from the file
-    double columnHeight = 0;               ///< interior height (mm); 0 = from the file
-    std::optional<std::vector<Tube>> tubes;///< internal tubes; unset = from the file
-    double voxelSize = 0;                  ///< h (mm), only for files without voxel_size
-    double dpv = 0;                        ///< d_pv (mm); 0 = from the file
-    double dps = 0;                        ///< d_ps (mm); 0 = from the file
-};
-
-/// How analyzeBed() reads its input.
-struct AnalyzeOptions {
-    GeometryOptions geometry;
-    std::string gridName;      ///< solid grid to use; "" picks pellet_id, then density, then the only grid
-    std::string pelletsCsv;    ///< pose table; "" uses pellets.csv next to the .vdb when present
-    std::string bedFile;       ///< bed file giving the pellet shapes; "" uses the one in the metadata
-    int orientationBins = 9;   ///< bins of the orientation histograms over 0..90 degrees
-    bool images = true;        ///< render the cross-sections and the 3-D picture
-};
-
-/// Measure a bed .vdb written by `vdbpack pack`, or any .vdb that follows the
-/// conventions of docs/analysis.md.
-/// The solid is the Int32 grid `pellet_id` (active voxels > 0, pellet ids), else a float
-/// or double grid (active voxels > 0.5, e.g. `density` or a CT scan), else a bool or
-/// mask grid (active voxels that are on). The column comes from the file metadata
-/// (container_inner_radius_mm, container_height_mm, container_tubes) unless
-/// @a options give it.
-/// @param params   rings, slice thickness (voxels), packing height (mm, <= 0 automatic),
-///                 end exclusion (d_pv)
-/// @throws IoError when the file cannot be read; AnalysisError when it holds no usable
-///         grid, lacks geometry, has non-uniform voxels, or the parameters do not fit
-///         (rings narrower than a voxel, H above the column, ...). Messages name the
-///         file and what is missing.
-VoidageResult analyzeBed(const std::string& vdbPath, const AnalysisParams& params,
-                         const AnalyzeOptions& options = {});
-
-/// Measure a solid given voxel by voxel (the engine of analyzeBed, without the file).
+/// Measure a solid given voxel by voxel (the engine of io's analyzeBed(), without the file).
 /// @param poses  pellet poses for the orientation histograms, the tilt histogram and the
 ///               hole occupancy (null: skipped)
 /// @param kinds  the pellet kinds, for the envelope share and the hole occupancy (null:
@@ -202,11 +166,6 @@ VoidageResult analyzeLabels(const LabelVolume& solid, const BedGeometry& geometr
                             const std::vector<PelletRecord>* poses = nullptr,
                             int orientationBins = 9,
                             const std::vector<PelletKindShape>* kinds = nullptr);
-
-/// @return the [analysis] parameters stored in a bed .vdb (its effective_bed), or
-///         nothing when the file has none
-/// @throws IoError when the file cannot be read
-std::optional<AnalysisParams> storedAnalysisParams(const std::string& vdbPath);
 
 /// Parse tubes written "x,y,d;x,y,d;..." (mm): centre and outer diameter of each.
 /// "" or "none" gives no tubes.

@@ -40,6 +40,34 @@ struct BedVdb {
 /// @throws IoError naming the file
 void writeBedVdb(const std::string& path, const BedVdb& bed);
 
+/// What a .vdb holds, read without the grids' trees: the file metadata, and each grid's
+/// name, value type, transform and grid metadata.
+struct VdbHeader {
+    openvdb::MetaMap::Ptr metadata;              ///< file metadata (never null)
+    std::vector<openvdb::GridBase::Ptr> grids;   ///< the grids without their trees, in file order
+
+    /// @return the grid named @a name, or null
+    const openvdb::GridBase* grid(const std::string& name) const;
+};
+
+/// Relative tolerance of every voxel-size comparison of a read (between grids, axes and
+/// metadata): float transforms written by other tools round at about 1e-7.
+constexpr double VOXEL_SIZE_TOLERANCE = 1e-6;
+
+/// @return @a meta as text: strings as they are, doubles and floats as %.17g, booleans
+///         true/false, anything else as OpenVDB prints it
+std::string metadataText(const openvdb::Metadata& meta);
+
+/// Read the header of the .vdb @a path (the one place a .vdb file is opened for reading).
+/// @throws IoError naming the file when it is missing, a folder, unreadable or not an
+///         OpenVDB file
+VdbHeader readVdbHeader(const std::string& path);
+
+/// Read grid @a name of @a path with its tree (each call opens the file itself, so grids
+/// can be read in parallel).
+/// @throws IoError naming the file as readVdbHeader()
+openvdb::GridBase::Ptr readVdbGrid(const std::string& path, const std::string& name);
+
 /// Read a bed written by writeBedVdb (or any .vdb with grids of those names). The file
 /// metadata voxel_size goes to voxelSize (from the grids when absent); every other file
 /// metadata item goes to metadata as text (vdbpack_version included).

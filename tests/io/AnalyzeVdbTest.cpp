@@ -1,4 +1,4 @@
-/// @file tests/analysis/AnalyzeBedTest.cpp
+/// @file tests/io/AnalyzeVdbTest.cpp
 /// @brief analyzeBed() on .vdb files written in the test: our pellet_id beds (the same
 /// answers as the pure engine, contacts across leaf boundaries, poses from pellets.csv),
 /// foreign float, bool and tiled grids, and every kind of bad input.
@@ -7,6 +7,7 @@
 #include <vdbpack/Error.h>
 #include <vdbpack/analysis/Voidage.h>
 #include <vdbpack/Files.h>
+#include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
 
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace vdbpack;
@@ -138,6 +140,37 @@ TEST(AnalyzeBed, PelletIdBedMatchesTheEngineAndCountsContactsAcrossLeaves)
     EXPECT_EQ(ref.solidVoxels, 3000);
     EXPECT_EQ(res.solidVoxels, 3000);
     EXPECT_EQ(ref.contacts.pairs, res.contacts.pairs);
+}
+
+TEST(AnalyzeBed, PelletDiametersComeFromTheMetadataUnlessTheOptionsGiveThem)
+{
+    AnalysisTempDir dir;
+    auto meta = columnMetadata(20, 30, 5);
+    meta["pellet_diameter_dps_mm"] = "4.25";
+    writeChainBed(dir.file("bed.vdb"), 0.5, meta);
+    const VoidageResult res = analyzeBed(dir.file("bed.vdb"), params(10, 5, 5.0), noImages());
+    EXPECT_EQ(res.geometry.dpv, 5);
+    EXPECT_EQ(res.geometry.dps, 4.25);
+
+    AnalyzeOptions o = noImages();
+    o.geometry.dpv = 6;
+    o.geometry.dps = 3;
+    const VoidageResult given = analyzeBed(dir.file("bed.vdb"), params(10, 5, 5.0), o);
+    EXPECT_EQ(given.geometry.dpv, 6);
+    EXPECT_EQ(given.geometry.dps, 3);
+
+    // Without the key (and without a bed file to compute it from) d_ps is unknown, and said so.
+    writeChainBed(dir.file("old.vdb"), 0.5, columnMetadata(20, 30, 5));
+    const VoidageResult old = analyzeBed(dir.file("old.vdb"), params(10, 5, 5.0), noImages());
+    EXPECT_EQ(old.geometry.dps, 0);
+    EXPECT_TRUE(std::any_of(old.notes.begin(), old.notes.end(),
+                            [](const std::string& n) { return n.find("d_ps unknown") != std::string::npos; }));
+
+    // A value that is not a number names the key.
+    meta["pellet_diameter_dps_mm"] = "four";
+    writeChainBed(dir.file("bad.vdb"), 0.5, meta);
+    const std::string msg = errorOf([&] { analyzeBed(dir.file("bad.vdb"), params(10, 5, 5.0), noImages()); });
+    EXPECT_NE(msg.find("pellet_diameter_dps_mm"), std::string::npos) << msg;
 }
 
 TEST(AnalyzeBed, MissingGeometryIsAnErrorNamingTheFileAndTheOption)

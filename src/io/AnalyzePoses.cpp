@@ -1,13 +1,12 @@
-/// @file analysis/PoseBed.cpp
+/// @file io/AnalyzePoses.cpp
 /// @brief analyzePoses(): a pose table voxelised with the library's voxeliser into the
 /// pellet_id and container grids of a packed bed, then measured by measureSolidGrid().
+#include <vdbpack/io/Analyze.h>
+
 #include <vdbpack/BedVdbKeys.h>
-#include <vdbpack/analysis/PoseBed.h>
-
-#include "analysis/GridMeasure.h"
-#include "analysis/Measure.h"
-
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
+#include <vdbpack/analysis/GridMeasure.h>
 #include <vdbpack/grid/VoxelSet.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
@@ -177,7 +176,7 @@ VoidageResult analyzePoses(const std::string& path, const Bed& bed, const Analys
         kinds.push_back({k.name, k.shape});
         if (!largest || k.shape->dpv() > largest->shape->dpv()) largest = &k;
     }
-    detail::GridMeasureInput in;
+    GridMeasureInput in;
     in.what = path;
     in.geometry.voxelSize = h;
     in.geometry.innerRadius = bed.container->innerRadius();
@@ -191,7 +190,7 @@ VoidageResult analyzePoses(const std::string& path, const Bed& bed, const Analys
     in.orientationBins = opt.orientationBins;
     in.images = opt.images;
     in.container = container;
-    VoidageResult res = detail::measureSolidGrid(ids, "int32", in);
+    VoidageResult res = measureSolidGrid(ids, "int32", in);
 
     res.source = path;
     res.solidGrid = "pellet_id: the " + std::to_string(n) + " pellets of the pose table voxelised at " + formatNumber(h) +

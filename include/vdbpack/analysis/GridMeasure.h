@@ -1,7 +1,9 @@
 /// @file analysis/GridMeasure.h
 /// @brief Measure an OpenVDB solid grid: the engine, the structure figures and the
-/// pictures of the report. Shared by analyzeBed() (a .vdb) and analyzePoses() (a pose
-/// table voxelised in memory). Includes OpenVDB: private to the library.
+/// pictures of the report. io's analyzeBed() (a .vdb file) and analyzePoses() (a pose
+/// table voxelised in memory) read their inputs and call it.
+///
+/// This header includes OpenVDB: include it only from .cpp files that need grids.
 #pragma once
 
 #include <vdbpack/analysis/Voidage.h>
@@ -11,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace vdbpack::detail {
+namespace vdbpack {
 
 /// What the measurement of a grid needs besides the grid.
 struct GridMeasureInput {
@@ -30,4 +32,4 @@ struct GridMeasureInput {
 /// @throws AnalysisError prefixed with in.what
 VoidageResult measureSolidGrid(const openvdb::GridBase::Ptr& grid, const std::string& valueType, const GridMeasureInput& in);
 
-} // namespace vdbpack::detail
+} // namespace vdbpack

@@ -1,17 +1,17 @@
-/// @file analysis/AnalyzeBed.cpp
+/// @file io/AnalyzeVdb.cpp
 /// @brief analyzeBed(): read a bed .vdb (ours or foreign), pick the solid grid, find the
-/// column geometry and lattice, measure, and draw the pictures of the report.
-#include "analysis/GridMeasure.h"
-#include "analysis/Measure.h"
+/// column geometry and lattice, and measure it with measureSolidGrid() (which also draws
+/// the pictures of the report).
+#include <vdbpack/io/Analyze.h>
 
 #include <vdbpack/BedVdbKeys.h>
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
+#include <vdbpack/analysis/GridMeasure.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
 #include <vdbpack/shape/Shape.h>
-
-#include <openvdb/io/File.h>
 
 #include <nlohmann/json.hpp>
 
@@ -30,22 +30,16 @@ namespace vdbpack {
 namespace {
 
 
-/// The header of a .vdb: file metadata and the grids' names and types (no trees).
-struct VdbHeader {
+/// The header of a .vdb as the analysis reads it: file metadata as text, the voxel_size
+/// metadata as a number, and the grids' names and types (no trees).
+struct VdbHeaderText {
     std::map<std::string, std::string> meta; ///< file metadata as text
     double voxelSizeMeta = 0;                ///< file metadata voxel_size (0: absent)
     std::vector<std::pair<std::string, std::string>> grids; ///< (name, value type)
     std::map<std::string, double> gridVoxelSizeMeta;         ///< grid metadata voxel_size_mm
 };
 
-std::string metaText(const openvdb::Metadata& m)
-{
-    if (auto* s = dynamic_cast<const openvdb::StringMetadata*>(&m)) return s->value();
-    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&m)) return formatNumber(d->value(), 17);
-    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&m)) return formatNumber(f->value(), 9);
-    return m.str();
-}
-
+/// @return a double, float or numeric string metadata value; @a ok false for anything else
 double metaNumber(const openvdb::Metadata& m, bool& ok)
 {
     ok = true;
@@ -60,51 +54,26 @@ double metaNumber(const openvdb::Metadata& m, bool& ok)
     return 0;
 }
 
-/// Open @a path, turning OpenVDB errors into IoError naming the file.
-template <typename F>
-void withFile(const std::string& path, F&& f)
+VdbHeaderText readHeader(const std::string& path)
 {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) throw IoError("cannot read " + path + ": no such file");
-    if (fs::is_directory(path, ec)) throw IoError("cannot read " + path + ": it is a folder, not a .vdb file");
-    try {
-        openvdb::io::File file(path);
-        file.open(/*delayLoad=*/false);
-        f(file);
-        file.close();
-    } catch (const Error&) {
-        throw;
-    } catch (const openvdb::Exception& e) {
-        throw IoError("cannot read " + path + ": not a readable OpenVDB file (" + e.what() + ")");
-    } catch (const std::exception& e) {
-        throw IoError("cannot read " + path + ": " + e.what());
+    const VdbHeader file = readVdbHeader(path);
+    VdbHeaderText hdr;
+    for (auto it = file.metadata->beginMeta(); it != file.metadata->endMeta(); ++it) {
+        if (!it->second) continue;
+        if (it->first == vdbkeys::VOXEL_SIZE) {
+            bool ok;
+            hdr.voxelSizeMeta = metaNumber(*it->second, ok);
+            if (!ok || !(hdr.voxelSizeMeta > 0))
+                throw AnalysisError(path + ": the file metadata voxel_size is not a positive number (" +
+                                    metadataText(*it->second) + ")");
+        }
+        hdr.meta[it->first] = metadataText(*it->second);
     }
-}
-
-VdbHeader readHeader(const std::string& path)
-{
-    VdbHeader hdr;
-    withFile(path, [&](openvdb::io::File& file) {
-        if (openvdb::MetaMap::Ptr meta = file.getMetadata()) {
-            for (auto it = meta->beginMeta(); it != meta->endMeta(); ++it) {
-                if (!it->second) continue;
-                if (it->first == vdbkeys::VOXEL_SIZE) {
-                    bool ok;
-                    hdr.voxelSizeMeta = metaNumber(*it->second, ok);
-                    if (!ok || !(hdr.voxelSizeMeta > 0))
-                        throw AnalysisError(path + ": the file metadata voxel_size is not a positive number (" +
-                                            metaText(*it->second) + ")");
-                }
-                hdr.meta[it->first] = metaText(*it->second);
-            }
-        }
-        openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();
-        for (const openvdb::GridBase::Ptr& g : *grids) {
-            hdr.grids.emplace_back(g->getName(), g->valueType());
-            if (auto m = g->getMetadata<openvdb::DoubleMetadata>(vdbkeys::GRID_VOXEL_SIZE_MM))
-                hdr.gridVoxelSizeMeta[g->getName()] = m->value();
-        }
-    });
+    for (const openvdb::GridBase::Ptr& g : file.grids) {
+        hdr.grids.emplace_back(g->getName(), g->valueType());
+        if (auto m = g->getMetadata<openvdb::DoubleMetadata>(vdbkeys::GRID_VOXEL_SIZE_MM))
+            hdr.gridVoxelSizeMeta[g->getName()] = m->value();
+    }
     return hdr;
 }
 
@@ -114,7 +83,7 @@ bool measurableType(const std::string& type)
 }
 
 /// The solid grid: the option, else pellet_id, else density, else the only measurable grid.
-std::pair<std::string, std::string> chooseGrid(const std::string& path, const VdbHeader& hdr, const std::string& wanted)
+std::pair<std::string, std::string> chooseGrid(const std::string& path, const VdbHeaderText& hdr, const std::string& wanted)
 {
     std::string list;
     for (const auto& [name, type] : hdr.grids) list += (list.empty() ? "" : ", ") + name + " (" + type + ")";
@@ -148,7 +117,7 @@ std::pair<std::string, std::string> chooseGrid(const std::string& path, const Vd
 }
 
 /// Lattice of the solid grid in mm: voxel edge and centre offset; checks the transform.
-void latticeFromTransform(const std::string& path, const openvdb::GridBase& grid, const VdbHeader& hdr,
+void latticeFromTransform(const std::string& path, const openvdb::GridBase& grid, const VdbHeaderText& hdr,
                           double optionVoxelSize, BedGeometry& g, std::vector<std::string>& notes)
 {
     const openvdb::math::Transform& xf = grid.transform();
@@ -159,12 +128,12 @@ void latticeFromTransform(const std::string& path, const openvdb::GridBase& grid
                                  xf.indexToWorld(openvdb::Vec3d(0, 0, 1)) - w0};
     const double ht = e[0].length();
     for (int a = 0; a < 3; ++a) {
-        if (std::abs(e[a].length() - ht) > 1e-6 * ht)
+        if (std::abs(e[a].length() - ht) > VOXEL_SIZE_TOLERANCE * ht)
             throw AnalysisError(what + " has non-uniform voxels (" + formatNumber(e[0].length()) + " x " +
                                 formatNumber(e[1].length()) + " x " + formatNumber(e[2].length()) +
                                 "); the analysis needs cubic voxels");
         for (int b = 0; b < 3; ++b)
-            if (a != b && std::abs(e[a][b]) > 1e-6 * ht)
+            if (a != b && std::abs(e[a][b]) > VOXEL_SIZE_TOLERANCE * ht)
                 throw AnalysisError(what + " has a rotated or sheared transform; the analysis needs the grid's axes "
                                     "along x, y and z (z up)");
     }
@@ -175,10 +144,10 @@ void latticeFromTransform(const std::string& path, const openvdb::GridBase& grid
     }
     double scale = 1; // mm per world unit of the transform
     if (metaH > 0) {
-        if (std::abs(metaH - ht) > 1e-6 * ht)
+        if (std::abs(metaH - ht) > VOXEL_SIZE_TOLERANCE * ht)
             throw AnalysisError(what + ": the metadata voxel_size " + formatNumber(metaH) +
                                 " mm differs from the voxel size " + formatNumber(ht) + " of the grid's transform");
-        if (optionVoxelSize > 0 && std::abs(optionVoxelSize - metaH) > 1e-9 * metaH)
+        if (optionVoxelSize > 0 && std::abs(optionVoxelSize - metaH) > VOXEL_SIZE_TOLERANCE * metaH)
             throw AnalysisError(path + ": the file gives the voxel size " + formatNumber(metaH) + " mm; --voxel-size " +
                                 formatNumber(optionVoxelSize) + " is only for files without voxel_size metadata");
     } else if (optionVoxelSize > 0) {
@@ -192,7 +161,7 @@ void latticeFromTransform(const std::string& path, const openvdb::GridBase& grid
     g.centreOffset = Vec3d(w0[0] / ht, w0[1] / ht, w0[2] / ht);
 }
 
-double metaNumberKey(const std::string& path, const VdbHeader& hdr, const char* key, bool& present)
+double metaNumberKey(const std::string& path, const VdbHeaderText& hdr, const char* key, bool& present)
 {
     auto it = hdr.meta.find(key);
     present = it != hdr.meta.end();
@@ -205,7 +174,7 @@ double metaNumberKey(const std::string& path, const VdbHeader& hdr, const char* 
 }
 
 /// The bed file stored in the metadata, parsed (null when absent or unreadable).
-std::unique_ptr<Bed> storedBed(const std::string& path, const VdbHeader& hdr, std::string* problem)
+std::unique_ptr<Bed> storedBed(const std::string& path, const VdbHeaderText& hdr, std::string* problem)
 {
     for (const char* key : {vdbkeys::EFFECTIVE_BED, vdbkeys::BED_FILE}) {
         auto it = hdr.meta.find(key);
@@ -222,7 +191,7 @@ std::unique_ptr<Bed> storedBed(const std::string& path, const VdbHeader& hdr, st
 }
 
 /// Column geometry from the options and the file metadata.
-void geometryFromFile(const std::string& path, const VdbHeader& hdr, const GeometryOptions& opt, BedGeometry& g,
+void geometryFromFile(const std::string& path, const VdbHeaderText& hdr, const GeometryOptions& opt, BedGeometry& g,
                       std::string& source, std::vector<std::string>& notes)
 {
     std::vector<std::string> parts;
@@ -281,7 +250,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
 {
     initOpenVdb();
     const auto start = std::chrono::steady_clock::now();
-    const VdbHeader hdr = readHeader(path);
+    const VdbHeaderText hdr = readHeader(path);
     const auto [gridName, gridType] = chooseGrid(path, hdr, opt.gridName);
 
     // The solid grid (and the container grid for the pictures).
@@ -291,10 +260,8 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
                                std::any_of(hdr.grids.begin(), hdr.grids.end(), [](const auto& g) {
                                    return g.first == vdbkeys::CONTAINER && g.second == "bool";
                                });
-    withFile(path, [&](openvdb::io::File& file) {
-        grid = file.readGrid(gridName);
-        if (wantContainer) container = openvdb::gridPtrCast<openvdb::BoolGrid>(file.readGrid(vdbkeys::CONTAINER));
-    });
+    grid = readVdbGrid(path, gridName);
+    if (wantContainer) container = openvdb::gridPtrCast<openvdb::BoolGrid>(readVdbGrid(path, vdbkeys::CONTAINER));
 
     // Lattice and column.
     BedGeometry g;
@@ -325,8 +292,12 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
         g.dpv = metaNumberKey(path, hdr, vdbkeys::PELLET_DIAMETER_DPV_MM, present);
         if (!present && largest) g.dpv = largest->shape->dpv();
     }
-    if (opt.geometry.dps > 0) g.dps = opt.geometry.dps;
-    else if (largest) g.dps = largest->shape->dps();
+    if (opt.geometry.dps > 0) {
+        g.dps = opt.geometry.dps;
+    } else {
+        g.dps = metaNumberKey(path, hdr, vdbkeys::PELLET_DIAMETER_DPS_MM, present);
+        if (!present && largest) g.dps = largest->shape->dps();
+    }
     if (bed && bed->population.kinds.size() > 1)
         notes.push_back("several pellet kinds: lengths are in d_pv and d_ps of the largest kind (" + largest->name + ")");
     if (!(g.dpv > 0)) notes.push_back("pellet diameter d_pv unknown: positions are given in mm only");
@@ -344,7 +315,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
     if (!posesPath.empty()) poses = readPoseTable(posesPath).pellets;
     const std::vector<PelletRecord>* posesPtr = posesPath.empty() ? nullptr : &poses;
 
-    detail::GridMeasureInput in;
+    GridMeasureInput in;
     in.what = path;
     in.geometry = g;
     in.params = params;
@@ -353,7 +324,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
     in.orientationBins = opt.orientationBins;
     in.images = opt.images;
     in.container = container;
-    VoidageResult res = detail::measureSolidGrid(grid, gridType, in);
+    VoidageResult res = measureSolidGrid(grid, gridType, in);
 
     res.source = path;
     res.solidGrid = gridTypeRule(gridName, gridType);
@@ -373,7 +344,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
 std::optional<AnalysisParams> storedAnalysisParams(const std::string& path)
 {
     initOpenVdb();
-    const VdbHeader hdr = readHeader(path);
+    const VdbHeaderText hdr = readHeader(path);
     std::unique_ptr<Bed> bed = storedBed(path, hdr, nullptr);
     if (!bed) return std::nullopt;
     return bed->analysis;

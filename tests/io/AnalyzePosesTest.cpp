@@ -1,11 +1,11 @@
-/// @file tests/analysis/PoseBedTest.cpp
+/// @file tests/io/AnalyzePosesTest.cpp
 /// @brief analyzePoses(): a hand-made pose table of upright cylinders with a known
 /// voidage and coordination number, overlaps counted once (and pellet voxels in the
 /// wall left out), the voxelised bed written and read back, and the errors.
 #include "analysis/AnalysisTestUtil.h"
 
 #include <vdbpack/Error.h>
-#include <vdbpack/analysis/PoseBed.h>
+#include <vdbpack/io/Analyze.h>
 #include <vdbpack/Files.h>
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/shape/AnalyticShapes.h>
