@@ -3,13 +3,17 @@ include(GoogleTest)
 
 add_executable(vdbpack_tests
   TestMain.cpp
+  FormatTest.cpp
   shape/AnalyticShapesTest.cpp
   shape/MeshShapeTest.cpp
   shape/MeshCrossingsTest.cpp
   shape/MeshVoxelizeTest.cpp
   container/ContainerTest.cpp
   grid/VoxelSetTest.cpp
+  grid/GridBuildTest.cpp
   io/BedFileTest.cpp
+  io/BedOptionsTest.cpp
+  io/BedBuildTest.cpp
   io/VdbFileTest.cpp
   io/AnalyzeVdbTest.cpp
   io/AnalyzePosesTest.cpp
@@ -21,6 +25,7 @@ add_executable(vdbpack_tests
   packing/OccupancyTest.cpp
   packing/MotionModelTest.cpp
   packing/SupportTest.cpp
+  packing/RandomTest.cpp
   analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp
   cli/CliTest.cpp cli/ValidationSmokeTest.cpp
 )

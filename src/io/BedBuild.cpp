@@ -54,41 +54,22 @@ const char* optionHelp(const std::string& section, const std::string& key)
     return o ? o->help : "";
 }
 
-// Make a pellet shape from its spec. Throws GeometryError / MeshError.
+// Make a pellet shape from its spec with the constructor of its row of shapeTypes().
+// Throws GeometryError / MeshError.
 ShapePtr makeShape(const GeometrySpec& s, double meshSampleSize)
 {
-    const std::string& t = s.type;
-    if (t == "sphere") return std::make_shared<Sphere>(s.number("diameter"));
-    if (t == "cylinder") return std::make_shared<Cylinder>(s.number("diameter"), s.number("height"));
-    if (t == "ring") return makeRing(s.number("diameter"), s.number("height"), s.number("hole_diameter"));
-    if (t == "multihole") {
-        return makeMultiHole(s.number("diameter"), s.number("height"), int(s.number("hole_count")),
-                             s.number("hole_diameter"), s.number("pitch_radius"));
-    }
-    if (t == "trilobe" || t == "quadrilobe") {
-        return std::make_shared<LobedExtrudate>(t == "trilobe" ? 3 : 4, s.number("lobe_diameter"),
-                                                s.number("length"), s.number("centre_radius"));
-    }
-    if (t == "mesh") return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), meshSampleSize);
-    throw GeometryError("unknown pellet shape \"" + t + "\"");
+    const GeometryType* t = findType(shapeTypes(), s.type);
+    if (!t || !t->makeShape) throw GeometryError("unknown pellet shape \"" + s.type + "\"");
+    return t->makeShape(s, meshSampleSize);
 }
 
-// Make a container from its spec. Throws GeometryError / MeshError.
+// Make a container from its spec with the constructor of its row of containerTypes().
+// Throws GeometryError / MeshError.
 ContainerPtr makeContainer(const GeometrySpec& s, double meshSampleSize)
 {
-    if (s.type == "column") {
-        return std::make_shared<Column>(s.number("inner_diameter"), s.number("height"),
-                                        s.number("wall_thickness"), s.number("base_thickness"), s.tubes);
-    }
-    if (s.type == "box") {
-        return std::make_shared<BoxContainer>(s.number("size_x"), s.number("size_y"), s.number("height"),
-                                              s.number("wall_thickness"), s.number("base_thickness"));
-    }
-    if (s.type == "mesh") {
-        return std::make_shared<MeshVessel>(s.file, s.number("unit_scale", 1), s.number("wall_thickness"),
-                                            meshSampleSize);
-    }
-    throw GeometryError("unknown container type \"" + s.type + "\"");
+    const GeometryType* t = findType(containerTypes(), s.type);
+    if (!t || !t->makeContainer) throw GeometryError("unknown container type \"" + s.type + "\"");
+    return t->makeContainer(s, meshSampleSize);
 }
 
 // Tubes inside the column and not overlapping (else the constructor would refuse them).

@@ -3,7 +3,10 @@
 /// default, valid range and meaning.
 #include "io/BedOptions.h"
 
+#include <vdbpack/container/Container.h>
 #include <vdbpack/packing/MotionModel.h>
+#include <vdbpack/shape/AnalyticShapes.h>
+#include <vdbpack/shape/MeshShape.h>
 
 #include <algorithm>
 #include <charconv>
@@ -224,19 +227,39 @@ std::vector<GeometryType> makeContainerTypes()
           optionalKey("base_thickness", "mm", Range::positive(), DEFAULT_WALL, BASE_HELP),
           {"tubes", ValueType::Tubes, "mm", Range::any(), false, 0,
            "internal tubes running the full height, an array of inline tables "
-           "{ x = , y = , diameter = }; each inside the column, none overlapping"}}},
+           "{ x = , y = , diameter = }; each inside the column, none overlapping"}},
+         [](const GeometrySpec& s, double) -> ContainerPtr {
+             return std::make_shared<Column>(s.number("inner_diameter"), s.number("height"), s.number("wall_thickness"),
+                                             s.number("base_thickness"), s.tubes);
+         }},
         {"box", "Rectangular box, interior [-size_x/2, size_x/2] x [-size_y/2, size_y/2] x [0, height]",
          {numberKey("size_x", "mm", Range::positive(), "interior length along x"),
           numberKey("size_y", "mm", Range::positive(), "interior length along y"),
           numberKey("height", "mm", Range::positive(), "interior height from the inside of the base to the top"),
           optionalKey("wall_thickness", "mm", Range::positive(), DEFAULT_WALL, WALL_HELP),
-          optionalKey("base_thickness", "mm", Range::positive(), DEFAULT_WALL, BASE_HELP)}},
+          optionalKey("base_thickness", "mm", Range::positive(), DEFAULT_WALL, BASE_HELP)},
+         [](const GeometrySpec& s, double) -> ContainerPtr {
+             return std::make_shared<BoxContainer>(s.number("size_x"), s.number("size_y"), s.number("height"),
+                                                   s.number("wall_thickness"), s.number("base_thickness"));
+         }},
         {"mesh", "Vessel whose inner surface is a closed triangle mesh, lowest point at z = 0, bounding-box centre on the axis",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the vessel's inner surface (STL, OBJ, PLY, ...), relative to the bed file's folder"},
           optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)"),
           optionalKey("wall_thickness", "mm", Range::positive(), DEFAULT_WALL,
-                      "thickness of the obstacle shell outside the mesh surface (at least one voxel)")}},
+                      "thickness of the obstacle shell outside the mesh surface (at least one voxel)")},
+         [](const GeometrySpec& s, double sample) -> ContainerPtr {
+             return std::make_shared<MeshVessel>(s.file, s.number("unit_scale", 1), s.number("wall_thickness"), sample);
+         }},
+    };
+}
+
+/// The constructor of a lobed extrudate with @a lobes lobes.
+std::function<ShapePtr(const GeometrySpec&, double)> lobed(int lobes)
+{
+    return [lobes](const GeometrySpec& s, double) -> ShapePtr {
+        return std::make_shared<LobedExtrudate>(lobes, s.number("lobe_diameter"), s.number("length"),
+                                                s.number("centre_radius"));
     };
 }
 
@@ -249,22 +272,37 @@ std::vector<GeometryType> makeShapeTypes()
     const GeometryKey centreRadius = optionalKey("centre_radius", "mm", Range::atLeast(0), 0,
         "radius of the circle through the lobe centres; 0 = neighbouring lobes touch (r_c = d_l / (2 sin(pi/n)))");
     return {
-        {"sphere", "Sphere", {numberKey("diameter", "mm", Range::positive(), "sphere diameter")}},
-        {"cylinder", "Solid cylinder, axis along body z", {diameter, height}},
+        {"sphere", "Sphere", {numberKey("diameter", "mm", Range::positive(), "sphere diameter")}, {},
+         [](const GeometrySpec& s, double) -> ShapePtr { return std::make_shared<Sphere>(s.number("diameter")); }},
+        {"cylinder", "Solid cylinder, axis along body z", {diameter, height}, {},
+         [](const GeometrySpec& s, double) -> ShapePtr {
+             return std::make_shared<Cylinder>(s.number("diameter"), s.number("height"));
+         }},
         {"ring", "Hollow cylinder with one central axial hole", {diameter, height,
-          numberKey("hole_diameter", "mm", Range::positive(), "diameter of the central hole (smaller than diameter)")}},
+          numberKey("hole_diameter", "mm", Range::positive(), "diameter of the central hole (smaller than diameter)")}, {},
+         [](const GeometrySpec& s, double) {
+             return makeRing(s.number("diameter"), s.number("height"), s.number("hole_diameter"));
+         }},
         {"multihole", "Cylinder with hole_count equal axial holes on a pitch circle, the first on body +x",
          {diameter, height,
           {"hole_count", ValueType::Integer, "", Range::closed(1, 1000), true, 0, "number of axial holes"},
           numberKey("hole_diameter", "mm", Range::positive(), "diameter of each hole"),
           numberKey("pitch_radius", "mm", Range::atLeast(0),
-                    "distance of the hole centres from the axis; the holes must lie inside the pellet and not touch")}},
-        {"trilobe", "Three-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}},
-        {"quadrilobe", "Four-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}},
+                    "distance of the hole centres from the axis; the holes must lie inside the pellet and not touch")}, {},
+         [](const GeometrySpec& s, double) {
+             return makeMultiHole(s.number("diameter"), s.number("height"), int(s.number("hole_count")),
+                                  s.number("hole_diameter"), s.number("pitch_radius"));
+         }},
+        {"trilobe", "Three-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}, {}, lobed(3)},
+        {"quadrilobe", "Four-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}, {}, lobed(4)},
         {"mesh", "Closed triangle mesh; body frame = the file's frame moved so that the centre of mass is at the origin",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the pellet (STL, OBJ, PLY, ...), relative to the bed file's folder"},
-          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)")}},
+          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)")},
+         {},
+         [](const GeometrySpec& s, double sample) -> ShapePtr {
+             return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), sample);
+         }},
     };
 }
 

@@ -86,11 +86,16 @@ struct GeometryKey {
     const char* help;
 };
 
-/// A container type ("column", ...) or pellet shape ("ring", ...) and its keys.
+/// A container type ("column", ...) or pellet shape ("ring", ...): its keys and its
+/// constructor, side by side, so that a new type is one row of containerTypes() or
+/// shapeTypes(). The second argument of a constructor is the sample size (mm) of a mesh's
+/// level set (0 = the mesh's own default).
 struct GeometryType {
     const char* name;
     const char* help;
     std::vector<GeometryKey> keys;
+    std::function<ContainerPtr(const GeometrySpec&, double)> makeContainer; ///< container types only
+    std::function<ShapePtr(const GeometrySpec&, double)> makeShape;         ///< pellet shapes only
 };
 
 /// @return the [container] types; each lists its keys except "type" itself
