@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <cmath>
 #include <cstdint>
 
 namespace vdbpack {
@@ -54,5 +55,15 @@ struct Bounds {
 
 /// World coordinate (mm) of the centre of voxel index n on a lattice of edge h (mm).
 inline double voxelCentre(int32_t n, double h) { return (double(n) + 0.5) * h; }
+
+/// @return the voxel index that holds world coordinate @a x (mm): floor(x / h). A voxel n
+///         holds [n h, (n + 1) h), so indexOf(voxelCentre(n, h), h) == n.
+inline int32_t indexOf(double x, double h) { return int32_t(std::floor(x / h)); }
+
+/// @return the world position (mm) of the centre of voxel @a v
+inline Vec3d worldFromIndex(const Ijk& v, double h) { return Vec3d(voxelCentre(v.i, h), voxelCentre(v.j, h), voxelCentre(v.k, h)); }
+
+/// @return the voxel that holds world point @a p (mm), indexOf() on each axis
+inline Ijk indexFromWorld(const Vec3d& p, double h) { return Ijk{indexOf(p.x(), h), indexOf(p.y(), h), indexOf(p.z(), h)}; }
 
 } // namespace vdbpack

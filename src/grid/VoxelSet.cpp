@@ -148,10 +148,11 @@ PosedColumns::PosedColumns(const Shape& shape, const Pose& pose, double h) : mSh
     // Work relative to the voxel that holds the COM, so that the result is exactly
     // invariant under whole-voxel translations (the engine relies on it): a COM on a
     // voxel centre gives frac == 0 and offsets (i - ci) h computed identically anywhere.
-    mCi = int32_t(std::floor(pose.com.x() / h));
-    mCj = int32_t(std::floor(pose.com.y() / h));
-    mCk = int32_t(std::floor(pose.com.z() / h));
-    mFrac = pose.com - Vec3d(voxelCentre(mCi, h), voxelCentre(mCj, h), voxelCentre(mCk, h));
+    const Ijk c = indexFromWorld(pose.com, h);
+    mCi = c.i;
+    mCj = c.j;
+    mCk = c.k;
+    mFrac = pose.com - worldFromIndex(c, h);
     // Index range of voxel centres that can lie inside the bounding sphere.
     mI0 = mCi + int32_t(std::floor((mFrac.x() - r) / h));
     mI1 = mCi + int32_t(std::ceil((mFrac.x() + r) / h));

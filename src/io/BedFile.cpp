@@ -448,60 +448,95 @@ Bed loadBedFile(const std::string& path)
     return bed;
 }
 
+namespace {
+
+/// One override "section.key=value", parsed and checked against its option.
+struct ParsedOverride {
+    const Option* option = nullptr;
+    Value value;
+    std::string name, raw; ///< "section.key" and the value as given
+};
+
+/// Parse @a overrides against the option table: the key (with a "did you mean"), the
+/// value's type and range. With @a onlySection set, a key of another section is refused
+/// with @a onlyWhy. Problems go to @a diag; @return the overrides that parsed.
+std::vector<ParsedOverride> parseOverrides(const std::vector<std::string>& overrides, Diagnostics& diag,
+                                           const std::string& onlySection = "", const std::string& onlyWhy = "")
+{
+    std::vector<std::string> names;
+    for (const Option& o : options())
+        if (onlySection.empty() || o.section == onlySection) names.push_back(o.name());
+    std::vector<ParsedOverride> out;
+    const std::string example = onlySection.empty() ? "packing.rebound_probability=0.3" : "analysis.rings=20";
+    for (const std::string& text : overrides) {
+        const std::string ctx = "override \"" + text + "\": ";
+        const size_t eq = text.find('=');
+        if (eq == std::string::npos) {
+            diag.add(0, ctx + "expected section.key=value (e.g. " + example + ")");
+            continue;
+        }
+        ParsedOverride p;
+        p.name = trim(text.substr(0, eq));
+        p.raw = trim(text.substr(eq + 1));
+        const size_t dot = p.name.find('.');
+        const std::string section = p.name.substr(0, dot), key = dot == std::string::npos ? "" : p.name.substr(dot + 1);
+        p.option = findOption(section, key);
+        if (p.option && !onlySection.empty() && section != onlySection) {
+            diag.add(0, ctx + p.name + " is not an [" + onlySection + "] key: " + onlyWhy);
+            continue;
+        }
+        if (!p.option) {
+            const std::string near = closestMatch(p.name, names);
+            std::string problem = "unknown key " + p.name;
+            if (!near.empty()) problem += " (did you mean " + near + "?)";
+            else if (onlySection.empty())
+                problem += " (keys of [grid], [feed], [packing] and [analysis] can be overridden; `vdbpack params` lists them)";
+            else problem += " (`vdbpack params " + onlySection + "` lists the keys)";
+            diag.add(0, ctx + problem);
+            continue;
+        }
+        if (p.raw.empty()) {
+            diag.add(0, ctx + keyMessage(bracket(section), key, "", "missing value after '='", p.option->help));
+            continue;
+        }
+        bool ok = false;
+        std::string problem;
+        p.value = overrideValue(p.raw, *p.option, ok, problem);
+        if (!ok) {
+            diag.add(0, ctx + keyMessage(bracket(section), key, p.raw, problem, p.option->help));
+            continue;
+        }
+        out.push_back(std::move(p));
+    }
+    return out;
+}
+
+} // namespace
+
 void applyOverrides(Bed& bed, const std::vector<std::string>& overrides)
 {
     if (overrides.empty()) return;
     const std::string source = bed.sourcePath.empty() ? "<bed>" : bed.sourcePath;
     Diagnostics diag(source);
     BedDraft d = draftFromBed(bed);
-    std::vector<std::string> names;
-    for (const Option& o : options()) names.push_back(o.name());
+    const std::vector<ParsedOverride> parsed = parseOverrides(overrides, diag);
+    diag.throwIfAny();
 
     std::string applied;
-    for (const std::string& text : overrides) {
-        const std::string ctx = "override \"" + text + "\": ";
-        const size_t eq = text.find('=');
-        if (eq == std::string::npos) {
-            diag.add(0, ctx + "expected section.key=value (e.g. packing.rebound_probability=0.3)");
-            continue;
-        }
-        const std::string name = trim(text.substr(0, eq)), raw = trim(text.substr(eq + 1));
-        const size_t dot = name.find('.');
-        const std::string section = name.substr(0, dot), key = dot == std::string::npos ? "" : name.substr(dot + 1);
-        const Option* o = findOption(section, key);
-        if (!o) {
-            const std::string near = closestMatch(name, names);
-            std::string problem = "unknown key " + name;
-            if (!near.empty()) problem += " (did you mean " + near + "?)";
-            else problem += " (keys of [grid], [feed], [packing] and [analysis] can be overridden; `vdbpack params` lists them)";
-            diag.add(0, ctx + problem);
-            continue;
-        }
-        if (raw.empty()) {
-            diag.add(0, ctx + keyMessage(bracket(section), key, "", "missing value after '='", o->help));
-            continue;
-        }
-        bool ok = false;
-        std::string problem;
-        const Value val = overrideValue(raw, *o, ok, problem);
-        if (!ok) {
-            diag.add(0, ctx + keyMessage(bracket(section), key, raw, problem, o->help));
-            continue;
-        }
-        o->set(d.bed, val);
-        if (o->name() == "grid.voxel_size") d.voxelSizeValid = true;
-        if (o->name() == "feed.count") {
+    for (const ParsedOverride& p : parsed) {
+        p.option->set(d.bed, p.value);
+        if (p.name == "grid.voxel_size") d.voxelSizeValid = true;
+        if (p.name == "feed.count") {
             d.feedCountGiven = true;
             // One kind with a count: the override is its count (0: no count limit).
             if (d.pellets.size() == 1 && d.pellets[0].hasCount) {
-                PelletDraft& p = d.pellets[0];
-                if (val.integer > 0) p.count = long(val.integer);
-                else { p.hasCount = false; p.count = 0; p.hasFraction = true; p.fraction = 1; }
+                PelletDraft& k = d.pellets[0];
+                if (p.value.integer > 0) k.count = long(p.value.integer);
+                else { k.hasCount = false; k.count = 0; k.hasFraction = true; k.fraction = 1; }
             }
         }
-        applied += (applied.empty() ? "" : ", ") + name + "=" + raw;
+        applied += (applied.empty() ? "" : ", ") + p.name + "=" + p.raw;
     }
-    diag.throwIfAny();
 
     // Re-validate the whole bed with the new values.
     Diagnostics after(source + " with " + applied);
@@ -510,6 +545,20 @@ void applyOverrides(Bed& bed, const std::vector<std::string>& overrides)
     d.bed.sourcePath = bed.sourcePath;
     d.bed.sourceText = bed.sourceText;
     bed = std::move(d.bed);
+}
+
+void applyAnalysisOverrides(AnalysisParams& params, const std::vector<std::string>& overrides,
+                            const std::string& source)
+{
+    if (overrides.empty()) return;
+    Diagnostics diag(source);
+    const std::vector<ParsedOverride> parsed =
+        parseOverrides(overrides, diag, "analysis", "the analysis of a packed bed takes only [analysis] keys");
+    diag.throwIfAny();
+    Bed holder; // the option table reads and writes a Bed; only its [analysis] is used
+    holder.analysis = params;
+    for (const ParsedOverride& p : parsed) p.option->set(holder, p.value);
+    params = holder.analysis;
 }
 
 } // namespace vdbpack

@@ -231,7 +231,8 @@ std::vector<GeometryType> makeContainerTypes()
          [](const GeometrySpec& s, double) -> ContainerPtr {
              return std::make_shared<Column>(s.number("inner_diameter"), s.number("height"), s.number("wall_thickness"),
                                              s.number("base_thickness"), s.tubes);
-         }},
+         },
+         {}},
         {"box", "Rectangular box, interior [-size_x/2, size_x/2] x [-size_y/2, size_y/2] x [0, height]",
          {numberKey("size_x", "mm", Range::positive(), "interior length along x"),
           numberKey("size_y", "mm", Range::positive(), "interior length along y"),
@@ -241,7 +242,8 @@ std::vector<GeometryType> makeContainerTypes()
          [](const GeometrySpec& s, double) -> ContainerPtr {
              return std::make_shared<BoxContainer>(s.number("size_x"), s.number("size_y"), s.number("height"),
                                                    s.number("wall_thickness"), s.number("base_thickness"));
-         }},
+         },
+         {}},
         {"mesh", "Vessel whose inner surface is a closed triangle mesh, lowest point at z = 0, bounding-box centre on the axis",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the vessel's inner surface (STL, OBJ, PLY, ...), relative to the bed file's folder"},
@@ -250,7 +252,8 @@ std::vector<GeometryType> makeContainerTypes()
                       "thickness of the obstacle shell outside the mesh surface (at least one voxel)")},
          [](const GeometrySpec& s, double sample) -> ContainerPtr {
              return std::make_shared<MeshVessel>(s.file, s.number("unit_scale", 1), s.number("wall_thickness"), sample);
-         }},
+         },
+         {}},
     };
 }
 

@@ -45,9 +45,12 @@ using detail::Proposal;
 Occupancy makeOccupancy(const Container& c, double h)
 {
     const Bounds b = c.bounds();
-    const int32_t i0 = int32_t(std::floor(b.min.x() / h)), i1 = int32_t(std::ceil(b.max.x() / h)) - 1;
-    const int32_t j0 = int32_t(std::floor(b.min.y() / h)), j1 = int32_t(std::ceil(b.max.y() / h)) - 1;
-    const int32_t k0 = int32_t(std::floor(b.min.z() / h)), k1 = int32_t(std::ceil(c.height() / h)) - 1;
+    // Every voxel that meets the bounds: from the one holding the low corner to the last
+    // one that starts below the high corner.
+    const Ijk lo = indexFromWorld(b.min, h);
+    const int32_t i0 = lo.i, i1 = int32_t(std::ceil(b.max.x() / h)) - 1;
+    const int32_t j0 = lo.j, j1 = int32_t(std::ceil(b.max.y() / h)) - 1;
+    const int32_t k0 = lo.k, k1 = int32_t(std::ceil(c.height() / h)) - 1;
     return Occupancy(i0, j0, i1 - i0 + 1, j1 - j0 + 1, k0, k1);
 }
 
@@ -321,7 +324,7 @@ void Engine::report(int64_t step)
     for (const PelletState& st : mPellets) {
         PelletRecord r;
         r.id = st.id;
-        r.pose.com = Vec3d(voxelCentre(st.anchor.i, mH), voxelCentre(st.anchor.j, mH), voxelCentre(st.anchor.k, mH));
+        r.pose.com = worldFromIndex(st.anchor, mH);
         r.pose.rotation = st.rotation;
         recs.push_back(r);
         status.push_back(st.status);
@@ -409,7 +412,7 @@ void Engine::assemble(int64_t step, StopReason stopped, double seconds)
         r.id = st.id;
         r.kind = mBed.population.kinds[size_t(st.kind)].name;
         r.shape = st.shape->kind();
-        r.pose.com = Vec3d(voxelCentre(st.anchor.i, mH), voxelCentre(st.anchor.j, mH), voxelCentre(st.anchor.k, mH));
+        r.pose.com = worldFromIndex(st.anchor, mH);
         r.pose.rotation = st.rotation;
         res.pellets.push_back(r);
         VoxelSet abs = st.solid;

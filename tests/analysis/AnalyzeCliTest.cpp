@@ -79,6 +79,42 @@ TEST(AnalyzeCli, AnalyzeAndAggregate)
         << err;
 }
 
+TEST(AnalyzeCli, AnalysisOverridesGoThroughTheBedFileTable)
+{
+    AnalysisTempDir dir;
+    for (const char* d : {"opt", "ovr"}) {
+        fs::create_directories(dir.file(d));
+        writeBed(dir.file(std::string(d) + "/bed.vdb"), true);
+    }
+    std::string err;
+    // analysis.key=value gives what the shorthand options give.
+    ASSERT_EQ(runCli("analyze " + dir.file("opt/bed.vdb") + " --rings 8 --height 6 --end-exclusion 0.5 -q --no-report", dir, &err), 0)
+        << err;
+    ASSERT_EQ(runCli("analyze " + dir.file("ovr/bed.vdb") +
+                         " analysis.rings=8 analysis.height=6 analysis.end_exclusion=0.5 -q --no-report",
+                     dir, &err),
+              0)
+        << err;
+    EXPECT_EQ(readFile(dir.file("opt/radial.csv")), readFile(dir.file("ovr/radial.csv")));
+    EXPECT_EQ(readFile(dir.file("opt/axial.csv")), readFile(dir.file("ovr/axial.csv")));
+    EXPECT_NE(readFile(dir.file("ovr/radial.csv")).find("\n"), std::string::npos);
+
+    // Errors name the override, the key and the fix, and nothing is written.
+    fs::remove(dir.file("ovr/radial.csv"));
+    EXPECT_EQ(runCli("analyze " + dir.file("ovr/bed.vdb") + " analysis.ring=8", dir, &err), 1);
+    EXPECT_NE(err.find("did you mean analysis.rings"), std::string::npos) << err;
+    EXPECT_EQ(runCli("analyze " + dir.file("ovr/bed.vdb") + " packing.seed=3", dir, &err), 1);
+    EXPECT_NE(err.find("packing.seed is not an [analysis] key"), std::string::npos) << err;
+    EXPECT_EQ(runCli("analyze " + dir.file("ovr/bed.vdb") + " analysis.rings=0", dir, &err), 1);
+    EXPECT_NE(err.find("[analysis] rings = 0"), std::string::npos) << err;
+    EXPECT_EQ(runCli("analyze " + dir.file("ovr/bed.vdb") + " analysis.height=tall", dir, &err), 1);
+    EXPECT_NE(err.find("\"auto\""), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(dir.file("ovr/radial.csv")));
+    // An override in the place of the bed is named as such.
+    EXPECT_EQ(runCli("analyze analysis.rings=8", dir, &err), 2);
+    EXPECT_NE(err.find("is an override, not a bed"), std::string::npos) << err;
+}
+
 TEST(AnalyzeCli, PoseTableWithItsBedFile)
 {
     // A rigid-body reference bed of data/ (135 HC1 cylinders) at 0.6 mm.

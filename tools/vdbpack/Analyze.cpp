@@ -5,6 +5,7 @@
 #include "Commands.h"
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/analysis/Voidage.h>
 #include <vdbpack/io/Analyze.h>
@@ -29,27 +30,29 @@ struct AnalyzeCliOptions {
     double endExclusion = 1.0;
     double columnDiameter = 0, columnHeight = 0, voxelSize = 0, dpv = 0, dps = 0;
     std::string tubes, pellets, grid, poses, bedFile;
+    std::vector<std::string> overrides; ///< analysis.key=value
     bool noReport = false, quiet = false, writeBed = false;
     CLI::Option *ringsOpt = nullptr, *sliceOpt = nullptr, *heightOpt = nullptr, *endOpt = nullptr, *tubesOpt = nullptr;
 };
 
-/// The [analysis] parameters of @a base with the options given on top.
+/// The [analysis] parameters of @a base with the options and the overrides given on top,
+/// all through the bed file's option table: --rings N is analysis.rings=N, and so on, with
+/// the same checks and messages (which name the option).
 AnalysisParams analysisParams(const AnalyzeCliOptions& o, AnalysisParams params)
 {
-    if (o.ringsOpt->count()) params.rings = o.rings;
-    if (o.sliceOpt->count()) params.sliceVoxels = o.slice;
-    if (o.endOpt->count()) params.endExclusion = o.endExclusion;
-    if (o.heightOpt->count()) {
-        if (o.height == "auto") {
-            params.height = 0;
-        } else {
-            char* end = nullptr;
-            const double h = std::strtod(o.height.c_str(), &end);
-            if (end == o.height.c_str() || *end != '\0' || !(h > 0))
-                throw AnalysisError("--height must be a positive number of mm or \"auto\", got \"" + o.height + "\"");
-            params.height = h;
-        }
-    }
+    const struct {
+        CLI::Option* given;
+        const char* key;
+        std::string value;
+    } shorthands[] = {{o.ringsOpt, "rings", std::to_string(o.rings)},
+                      {o.sliceOpt, "slice", std::to_string(o.slice)},
+                      {o.heightOpt, "height", o.height},
+                      {o.endOpt, "end_exclusion", formatNumber(o.endExclusion, 17)}};
+    for (const auto& s : shorthands)
+        if (s.given->count())
+            applyAnalysisOverrides(params, {std::string("analysis.") + s.key + "=" + s.value},
+                                   std::string("--") + (s.key == std::string("end_exclusion") ? "end-exclusion" : s.key));
+    applyAnalysisOverrides(params, o.overrides, "vdbpack analyze");
     return params;
 }
 
@@ -57,11 +60,7 @@ AnalysisParams analysisParams(const AnalyzeCliOptions& o, AnalysisParams params)
 VoidageResult analyzePoseTable(const AnalyzeCliOptions& o, const std::string& outDir)
 {
     Bed bed = loadBedFile(o.bedFile);
-    if (o.voxelSize > 0) {
-        char value[64];
-        std::snprintf(value, sizeof value, "%.17g", o.voxelSize);
-        applyOverrides(bed, {std::string("grid.voxel_size=") + value});
-    }
+    if (o.voxelSize > 0) applyOverrides(bed, {"grid.voxel_size=" + formatNumber(o.voxelSize, 17)});
     PoseAnalyzeOptions opt;
     opt.dpv = o.dpv;
     opt.dps = o.dps;
@@ -126,8 +125,10 @@ Runner addAnalyzeCommand(CLI::App& app)
 {
     auto o = std::make_shared<AnalyzeCliOptions>();
     CLI::App* sub = app.add_subcommand("analyze", "Measure a packed bed (a .vdb, or a pose table with --poses): voidage profiles, bulk voidage, structure, orientation, contacts");
-    auto vdb = sub->add_option("bed", o->vdb, "bed .vdb (from `vdbpack pack`, or any .vdb following docs/analysis.md)")
-                   ->check(CLI::ExistingFile);
+    auto vdb = sub->add_option("bed", o->vdb, "bed .vdb (from `vdbpack pack`, or any .vdb following docs/analysis.md)");
+    sub->add_option("overrides", o->overrides,
+                    "[analysis] overrides section.key=value, as for pack (e.g. analysis.rings=20 analysis.height=auto); "
+                    "`vdbpack params analysis` lists the keys");
     auto poses = sub->add_option("--poses", o->poses,
                                  "measure this pose table instead of a .vdb (id,x_mm,y_mm,z_mm,qw,qx,qy,qz, optionally kind): "
                                  "every pellet voxelised at its pose with the shapes of --bed")
@@ -136,7 +137,6 @@ Runner addAnalyzeCommand(CLI::App& app)
                                    "bed file (TOML) giving the pellet shapes (with --poses also the container and the voxel "
                                    "size; default for a .vdb: the bed file in its metadata)")
                        ->check(CLI::ExistingFile);
-    poses->excludes(vdb);
     poses->needs(bedFile);
     sub->add_flag("--write-bed", o->writeBed, "with --poses: also write bed.vdb and pellets.csv of the voxelised bed to the output folder")
         ->needs(poses);
@@ -176,9 +176,25 @@ Runner addAnalyzeCommand(CLI::App& app)
     sub->add_option("-j,--threads", o->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--no-report", o->noReport, "write only the csv and json files (no report.html, no pictures)");
     sub->add_flag("-q,--quiet", o->quiet, "print nothing on success");
-    sub->callback([vdb, poses] {
+    sub->callback([o, vdb, poses] {
+        // With --poses every positional is an override: the first one lands in "bed".
+        if (poses->count() && !o->vdb.empty()) {
+            if (o->vdb.find('=') == std::string::npos)
+                throw CLI::ValidationError("analyze", "give a bed .vdb or --poses POSES.csv --bed BED.toml, not both (" +
+                                                          o->vdb + " and --poses " + o->poses + ")");
+            o->overrides.insert(o->overrides.begin(), o->vdb);
+            o->vdb.clear();
+        }
         if (vdb->count() == 0 && poses->count() == 0)
             throw CLI::ValidationError("analyze", "give a bed .vdb or --poses POSES.csv --bed BED.toml");
+        if (!o->vdb.empty()) {
+            std::string path = o->vdb;
+            const std::string problem = CLI::ExistingFile(path);
+            if (!problem.empty() && o->vdb.find('=') != std::string::npos)
+                throw CLI::ValidationError("bed", "\"" + o->vdb + "\" is an override, not a bed: give the bed .vdb first "
+                                                  "(analyze BED.vdb analysis.key=value ...)");
+            if (!problem.empty()) throw CLI::ValidationError("bed", problem);
+        }
     });
     return [o] { return run(*o); };
 }

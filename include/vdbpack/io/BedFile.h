@@ -63,6 +63,14 @@ Bed parseBed(const std::string& text, const std::string& sourceName, const std::
 /// @throws BedFileError naming the override that is unknown or invalid
 void applyOverrides(Bed& bed, const std::vector<std::string>& overrides);
 
+/// Apply "analysis.key=value" overrides to @a params with the keys, types, ranges and
+/// messages of applyOverrides() (`vdbpack analyze` takes them as `pack` does). The checks
+/// that need a bed (rings at least a voxel wide, H inside the column) are the analysis's.
+/// @param source  names the input in messages
+/// @throws BedFileError naming every override that is unknown, of another section or invalid
+void applyAnalysisOverrides(AnalysisParams& params, const std::vector<std::string>& overrides,
+                            const std::string& source);
+
 /// @return the effective parameters (after overrides) as JSON with the same keys as the
 ///         bed file; fed back as a bed file it reproduces the run
 nlohmann::json effectiveParameters(const Bed& bed);
