@@ -16,6 +16,8 @@ add_library(vdbpack STATIC
   io/BedBuild.cpp
   io/BedEffective.cpp
   io/BedOptions.cpp
+  io/BedValues.cpp
+  io/BedHelp.cpp
   io/PelletsCsv.cpp
   io/VdbFile.cpp
   io/AnalyzeVdb.cpp

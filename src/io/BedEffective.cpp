@@ -1,6 +1,6 @@
 /// @file io/BedEffective.cpp
-/// @brief The effective bed as JSON and as TOML (every key explicit), and the parameter
-/// reference as text and Markdown, all generated from the options registry.
+/// @brief The effective bed as JSON and as TOML (every key explicit), generated from the
+/// options registry.
 #include <vdbpack/io/BedFile.h>
 
 #include <vdbpack/Error.h>
@@ -86,31 +86,6 @@ void optionsToml(const Bed& bed, const char* section, std::ostringstream& os)
 }
 
 // Wrap @a text at @a width columns, each line indented by @a indent.
-std::string wrap(const std::string& text, size_t indent, size_t width)
-{
-    std::istringstream words(text);
-    std::string word, line, out;
-    while (words >> word) {
-        if (!line.empty() && indent + line.size() + 1 + word.size() > width) {
-            out += std::string(indent, ' ') + line + "\n";
-            line.clear();
-        }
-        line += (line.empty() ? "" : " ") + word;
-    }
-    if (!line.empty()) out += std::string(indent, ' ') + line + "\n";
-    return out;
-}
-
-std::string escapeCell(const std::string& s)
-{
-    std::string out;
-    for (char c : s) {
-        if (c == '|') out += "\\|";
-        else out += c;
-    }
-    return out;
-}
-
 } // namespace
 
 nlohmann::json effectiveParameters(const Bed& bed)
@@ -172,81 +147,6 @@ std::string effectiveBedToml(const Bed& bed)
     optionsToml(bed, "feed", os);
     optionsToml(bed, "packing", os);
     optionsToml(bed, "analysis", os);
-    return os.str();
-}
-
-namespace {
-
-/// @return the section of a help group's title ("packing", "container", "pellets") and
-///         the type or shape it is about ("ring"; "" for a plain section)
-std::pair<std::string, std::string> helpTopic(const std::string& title)
-{
-    const size_t a = title.find_first_not_of('['), b = title.find(']');
-    const std::string section = title.substr(a, b - a);
-    const size_t q0 = title.find('"'), q1 = q0 == std::string::npos ? q0 : title.find('"', q0 + 1);
-    return {section, q1 == std::string::npos ? "" : title.substr(q0 + 1, q1 - q0 - 1)};
-}
-
-} // namespace
-
-std::string parameterHelp(const std::string& topic)
-{
-    std::ostringstream os;
-    os << "Bed-file keys: key = default (unit) valid range, then the meaning.\n"
-          "Keys of [grid], [feed], [packing] and [analysis] can be overridden as section.key=value\n"
-          "(e.g. packing.rebound_probability=0.3). docs/bed-file.md describes the format.\n";
-    bool any = false;
-    for (const HelpGroup& g : helpGroups()) {
-        const auto [section, kind] = helpTopic(g.title);
-        if (!topic.empty() && topic != section && topic != kind) continue;
-        any = true;
-        os << "\n" << g.title << ": " << g.note << "\n";
-        for (const HelpRow& r : g.rows) {
-            os << "  " << r.key << " = " << r.defaultText;
-            if (!r.unit.empty()) os << " (" << r.unit << ")";
-            if (!r.rangeText.empty()) os << "  " << r.rangeText;
-            os << "\n" << wrap(r.help, 6, 92);
-        }
-    }
-    if (!any) {
-        const std::vector<std::string> topics = parameterHelpTopics();
-        std::string list;
-        for (const std::string& t : topics) list += (list.empty() ? "" : ", ") + t;
-        const std::string near = closestMatch(topic, topics);
-        throw BedFileError("no bed-file section, container type or pellet shape is called \"" + topic + "\"" +
-                           (near.empty() ? "" : " (did you mean " + near + "?)") + "; valid: " + list);
-    }
-    return os.str();
-}
-
-
-std::vector<std::string> parameterHelpTopics()
-{
-    std::vector<std::string> topics;
-    auto add = [&](const std::string& t) {
-        if (!t.empty() && std::find(topics.begin(), topics.end(), t) == topics.end()) topics.push_back(t);
-    };
-    for (const HelpGroup& g : helpGroups()) {
-        const auto [section, kind] = helpTopic(g.title);
-        add(section);
-        add(kind);
-    }
-    return topics;
-}
-
-std::string parameterReferenceMarkdown()
-{
-    std::ostringstream os;
-    for (const HelpGroup& g : helpGroups()) {
-        os << "### `" << g.title << "`\n\n" << g.note << ".\n\n";
-        os << "| key | unit | default | valid | meaning |\n|---|---|---|---|---|\n";
-        for (const HelpRow& r : g.rows) {
-            os << "| `" << r.key << "` | " << escapeCell(r.unit.empty() ? "-" : r.unit) << " | "
-               << escapeCell(r.defaultText) << " | " << escapeCell(r.rangeText.empty() ? "-" : r.rangeText) << " | "
-               << escapeCell(r.help) << " |\n";
-        }
-        os << "\n";
-    }
     return os.str();
 }
 

@@ -4,6 +4,9 @@
 /// accessor into Bed. The parser, the key=value overrides, the help text, the effective
 /// parameters (JSON) and the effective bed (TOML) are all generated from these tables;
 /// no key, default or range is written down anywhere else.
+///
+/// The tables are in BedOptions.cpp, the value helpers (quoting, reading, checking, the
+/// closest key) in BedValues.cpp, the parameter reference in BedHelp.cpp.
 #pragma once
 
 #include <vdbpack/Format.h>

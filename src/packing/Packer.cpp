@@ -458,4 +458,46 @@ PackResult packBed(const PackInput& bed, const PackOptions& options)
     return engine.run();
 }
 
+namespace {
+
+constexpr double FILL_SOLID_FRACTION = 0.7; // pellet count estimate from a fill height
+
+} // namespace
+
+double estimateMemoryBytes(const PackInput& bed)
+{
+    const double h = bed.voxelSize;
+    if (!bed.container || h <= 0) return 0;
+    // Voxel runs of every pellet: (2 r_b / h)^2 lines of 16 bytes, weighted by fraction.
+    const Population& pop = bed.population;
+    double perPellet = 0, meanVolume = 0, reach = 0;
+    for (const PelletKind& k : pop.kinds) {
+        const double across = 2.0 * k.shape->boundingRadius() / h;
+        perPellet += k.fraction * across * across * 16.0;
+        meanVolume += k.fraction * k.shape->volume();
+        reach = std::max(reach, 2.0 * k.shape->boundingRadius());
+    }
+    double pellets = double(pop.totalCount);
+    if (pop.fillHeight > 0 && meanVolume > 0) {
+        const double byFill = FILL_SOLID_FRACTION * bed.container->freeArea(0.5 * pop.fillHeight) * pop.fillHeight / meanVolume;
+        pellets = pellets > 0 ? std::min(pellets, byFill) : byFill;
+    }
+
+    // The occupancy: the container's bounding box at one bit per voxel, up to the height
+    // the engine writes the container to (docs/engine.md, "Why a bit grid"): the bed (its
+    // fill height, or its pellets at a loose solid fraction of 0.4), the drop height and
+    // an entering pellet, with room to spare; the rest of a tall column is never allocated.
+    const Bounds box = bed.container->bounds();
+    const Vec3d ext = box.max - box.min;
+    double zext = ext.z();
+    const double area = bed.container->freeArea(0.5 * std::max(pop.fillHeight, 0.0));
+    const double bedHeight = pop.fillHeight > 0 ? pop.fillHeight
+                             : (pop.totalCount > 0 && area > 0) ? double(pop.totalCount) * meanVolume / (0.4 * area)
+                                                                : 0.0;
+    if (bedHeight > 0)
+        zext = std::min(zext, -box.min.z() + bedHeight + bed.packing.dropHeight * bed.pelletDiameter() + 3 * reach + 128 * h);
+    const double bytes = (ext.x() / h) * (ext.y() / h) * (zext / h) / 8.0;
+    return bytes + std::ceil(pellets) * perPellet;
+}
+
 } // namespace vdbpack

@@ -5,6 +5,8 @@
 #include "io/BedFileTestUtil.h"
 #include "io/BedOptions.h"
 
+#include <vdbpack/packing/Packer.h>
+
 using namespace vdbpack;
 using namespace vdbpack::test;
 

@@ -92,12 +92,4 @@ std::vector<std::string> parameterHelpTopics();
 /// @return the same reference as Markdown tables (docs/bed-file.md holds this text)
 std::string parameterReferenceMarkdown();
 
-/// @return the estimated memory (bytes) a run of this bed needs: the container's bounding
-///         box at one bit per voxel up to the height the bed reaches with a margin
-///         (its fill height, or its pellets at a solid fraction of 0.4), plus
-///         (2 r_b / h)^2 * 16 bytes of voxel runs per pellet (r_b the bounding radius;
-///         pellet number from the count, or estimated from the fill height at a solid
-///         fraction of 0.7)
-double estimateMemoryBytes(const Bed& bed);
-
 } // namespace vdbpack

@@ -105,4 +105,12 @@ struct PackResult {
 /// throws vdbpack::Error for a bed that cannot be packed at all.
 PackResult packBed(const PackInput& bed, const PackOptions& options = {});
 
+/// @return the estimated memory (bytes) a run of packBed(@a bed) needs: the container's bounding
+///         box at one bit per voxel up to the height the bed reaches with a margin
+///         (its fill height, or its pellets at a solid fraction of 0.4), plus
+///         (2 r_b / h)^2 * 16 bytes of voxel runs per pellet (r_b the bounding radius;
+///         pellet number from the count, or estimated from the fill height at a solid
+///         fraction of 0.7)
+double estimateMemoryBytes(const PackInput& bed);
+
 } // namespace vdbpack
