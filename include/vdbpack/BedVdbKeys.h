@@ -1,8 +1,8 @@
 /// @file BedVdbKeys.h
 /// @brief The names a bed .vdb uses: its grids and its file and grid metadata keys, the
 /// one table that the writer (io/VdbFile, io/PackOutput, grid/GridBuild) and the readers
-/// (io/VdbFile, analysis/AnalyzeBed, `vdbpack info`) share. docs/cli.md ("vdbpack pack",
-/// bed.vdb) describes what each holds. Plain names, no OpenVDB: low in the tree, so every
+/// (io/VdbFile, io/AnalyzeVdb, `vdbpack info`) share. docs/vdb-format.md describes what
+/// each holds. Plain names, no OpenVDB: low in the tree, so every
 /// layer may include it.
 #pragma once
 
@@ -26,6 +26,11 @@ inline constexpr const char* CONTAINER_TEXT = "container";        ///< one line 
 inline constexpr const char* CONTAINER_INNER_RADIUS_MM = "container_inner_radius_mm";
 inline constexpr const char* CONTAINER_HEIGHT_MM = "container_height_mm";
 inline constexpr const char* CONTAINER_TUBES = "container_tubes"; ///< JSON list of {"x", "y", "diameter"}, mm
+inline constexpr const char* SEED = "seed";                       ///< the run's random seed
+inline constexpr const char* MODE = "mode";                       ///< the motion model ("cgp", "walk")
+inline constexpr const char* PELLET_COUNT = "pellet_count";       ///< pellets in the bed
+inline constexpr const char* STOPPED = "stopped";                 ///< why the packing ended (run.json's "stopped")
+inline constexpr const char* POSE_TABLE = "pose_table";           ///< a bed voxelised from a pose table: that table
 
 // Grid metadata.
 inline constexpr const char* GRID_VOXEL_SIZE_MM = "voxel_size_mm"; ///< double, mm

@@ -216,8 +216,8 @@ VoidageResult analyzePoses(const std::string& path, const Bed& bed, const Analys
         vdb.container = container;
         vdb.density = buildDensityGrid(*ids);
         vdb.metadata = bedVdbMetadata(bed);
-        vdb.metadata["pellet_count"] = std::to_string(n);
-        vdb.metadata["pose_table"] = path;
+        vdb.metadata[vdbkeys::PELLET_COUNT] = std::to_string(n);
+        vdb.metadata[vdbkeys::POSE_TABLE] = path;
         writeBedVdb((fs::path(opt.bedOutDir) / "bed.vdb").string(), vdb);
         writePelletsCsv((fs::path(opt.bedOutDir) / "pellets.csv").string(), records);
     }

@@ -140,10 +140,10 @@ void writePackOutput(const std::string& outDir, const Bed& bed, const PackResult
     vdb.container = buildObstacleGrid(*bed.container, bed.voxelSize);
     vdb.density = buildDensityGrid(*vdb.pelletId);
     vdb.metadata = bedVdbMetadata(bed);
-    vdb.metadata["seed"] = std::to_string(bed.packing.seed);
-    vdb.metadata["mode"] = toString(bed.packing.mode);
-    vdb.metadata["pellet_count"] = std::to_string(res.pellets.size());
-    vdb.metadata["stopped"] = toString(res.stopped);
+    vdb.metadata[vdbkeys::SEED] = std::to_string(bed.packing.seed);
+    vdb.metadata[vdbkeys::MODE] = toString(bed.packing.mode);
+    vdb.metadata[vdbkeys::PELLET_COUNT] = std::to_string(res.pellets.size());
+    vdb.metadata[vdbkeys::STOPPED] = toString(res.stopped);
     writeBedVdb((dir / "bed.vdb").string(), vdb);
 
     nlohmann::json run = runRecord(bed, res, info);

@@ -141,13 +141,13 @@ Runner addAnalyzeCommand(CLI::App& app)
     sub->add_flag("--write-bed", o->writeBed, "with --poses: also write bed.vdb and pellets.csv of the voxelised bed to the output folder")
         ->needs(poses);
     sub->add_option("-o,--out", o->outDir, "output folder (default: the folder of the .vdb or of the pose table)");
-    o->ringsOpt = sub->add_option("--rings", o->rings, "number of equal-width radial rings from the wall to the axis (default: the bed file's, else 50)")
+    o->ringsOpt = sub->add_option("--rings", o->rings, "number of equal-width radial rings from the wall to the axis (default: the bed file's, else " + std::to_string(AnalysisParams().rings) + ")")
                       ->check(CLI::PositiveNumber);
-    o->sliceOpt = sub->add_option("--slice", o->slice, "axial slice thickness in voxels (default: the bed file's, else 5)")
+    o->sliceOpt = sub->add_option("--slice", o->slice, "axial slice thickness in voxels (default: the bed file's, else " + std::to_string(AnalysisParams().sliceVoxels) + ")")
                       ->check(CLI::PositiveNumber);
     o->heightOpt = sub->add_option("--height", o->height, "packing height H in mm, or \"auto\" (default: the bed file's, else auto)");
     o->endOpt = sub->add_option("--end-exclusion", o->endExclusion,
-                                "end effects cut at the base and below H for the bulk voidage, in pellet diameters d_pv (default 1)")
+                                "end effects cut at the base and below H for the bulk voidage, in pellet diameters d_pv (default: the bed file's, else " + formatNumber(AnalysisParams().endExclusion) + ")")
                     ->check(CLI::NonNegativeNumber);
     sub->add_option("--column-diameter", o->columnDiameter, "column inner diameter D in mm (replaces the file's metadata)")
         ->check(CLI::PositiveNumber)
