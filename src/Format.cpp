@@ -4,21 +4,25 @@
 
 #include <charconv>
 #include <cmath>
-#include <cstdio>
+#include <algorithm>
 
 namespace vdbpack {
+
+// std::to_chars formats as printf does in the "C" locale, whatever the program's locale:
+// a file vdbpack writes reads the same everywhere.
 
 std::string formatNumber(double v, int digits)
 {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    return buf;
+    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, digits);
+    return std::string(buf, res.ptr);
 }
 
 std::string formatFixed(double v, int decimals)
 {
-    char buf[512];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string buf(size_t(std::max(decimals, 0)) + 330, '\0'); // 309 integer digits at most, sign, point
+    const auto res = std::to_chars(buf.data(), buf.data() + buf.size(), v, std::chars_format::fixed, decimals);
+    buf.resize(size_t(res.ptr - buf.data()));
     return buf;
 }
 

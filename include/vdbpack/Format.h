@@ -1,6 +1,7 @@
 /// @file Format.h
 /// @brief Numbers as text, in the few forms vdbpack writes them: the one place each form
-/// is defined (messages, help, TOML, CSV, JSON side files, SVG all use these).
+/// is defined (messages, help, TOML, CSV, JSON side files, SVG all use these). All are
+/// independent of the C locale (std::to_chars): a decimal point, never a comma.
 #pragma once
 
 #include <string>

@@ -1,12 +1,13 @@
 /// @file io/PelletsCsv.cpp
-/// @brief pellets.csv writer and reader. Numbers are formatted like printf's %.17g but
-/// with std::to_chars / std::from_chars, so the file does not depend on the C locale and
-/// every double reads back bit for bit. Text fields holding a comma or a double quote are
+/// @brief pellets.csv writer and reader. Numbers are formatted as %.17g by formatNumber()
+/// (Format.h, std::to_chars) and read with std::from_chars, so the file does not depend on
+/// the C locale and every double reads back bit for bit. Text fields holding a comma or a double quote are
 /// quoted as in RFC 4180; line breaks in text fields are refused. readPoseTable() reads the
 /// same format, and other tools' tables, by the column names of the header.
 #include <vdbpack/io/PelletsCsv.h>
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/Files.h>
 
 #include <algorithm>
@@ -24,12 +25,7 @@ namespace {
 const char* const HEADER = "id,kind,shape,x_mm,y_mm,z_mm,qw,qx,qy,qz";
 constexpr size_t FIELD_COUNT = 10;
 
-void appendNumber(std::string& out, double v)
-{
-    char buf[64];
-    const auto res = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
-    out.append(buf, res.ptr);
-}
+void appendNumber(std::string& out, double v) { out += formatNumber(v, 17); }
 
 void appendText(std::string& out, const std::string& path, const std::string& what, const std::string& text)
 {

@@ -55,10 +55,9 @@ double uniformVoxelSize(const std::string& path, const openvdb::GridBase& grid)
     const double tol = VOXEL_SIZE_TOLERANCE * std::abs(h);
     if (!grid.transform().isLinear() || !grid.hasUniformVoxels() || std::abs(vs[1] - h) > tol ||
         std::abs(vs[2] - h) > tol || !(h > 0)) {
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "voxel size %.17g x %.17g x %.17g", vs[0], vs[1], vs[2]);
-        throw IoError("cannot read " + path + ": grid \"" + grid.getName() + "\" has non-uniform voxels (" +
-                      buf + "); vdbpack grids have cubic voxels");
+        throw IoError("cannot read " + path + ": grid \"" + grid.getName() + "\" has non-uniform voxels (voxel size " +
+                      formatNumber(vs[0], 17) + " x " + formatNumber(vs[1], 17) + " x " + formatNumber(vs[2], 17) +
+                      "); vdbpack grids have cubic voxels");
     }
     return h;
 }
