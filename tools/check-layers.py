@@ -18,7 +18,8 @@ import sys
 from pathlib import Path
 
 LAYERS = ["shared", "shape", "container", "grid", "packing", "analysis", "io"]
-INCLUDE = re.compile(r'^\s*#\s*include\s*[<"](?:vdbpack/)?([a-z]+)/([^>"]+)[>"]')
+INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])(vdbpack/)?([a-z]+)/([^>"]+)[>"]')
+PRIVATE = " (private header)"
 
 
 def folder_of(rel):
@@ -39,10 +40,15 @@ def upward_includes(root):
             continue
         for line in path.read_text(errors="replace").splitlines():
             m = INCLUDE.match(line)
-            if not m or m.group(1) not in LAYERS or m.group(1) == here:
+            if not m:
                 continue
-            if LAYERS.index(m.group(1)) > LAYERS.index(here):
-                found.add(f"{rel.as_posix()}: {m.group(1)}/{m.group(2)}")
+            quoted, folder, name = m.group(1) == '"' and not m.group(2), m.group(3), m.group(4)
+            if folder not in LAYERS or folder == here:
+                continue
+            if LAYERS.index(folder) > LAYERS.index(here):
+                found.add(f"{rel.as_posix()}: {folder}/{name}")
+            elif quoted and (root / "src" / folder / name).is_file():
+                found.add(f"{rel.as_posix()}: {folder}/{name}{PRIVATE}")
     return found
 
 
@@ -60,8 +66,12 @@ def main():
     found = upward_includes(root)
     new, gone = sorted(found - known), sorted(known - found)
     for line in new:
-        print(f"check-layers: {line}: includes a folder above its own (layers, lowest first: "
-              f"{', '.join(LAYERS)}; docs/architecture.md)")
+        if line.endswith(PRIVATE):
+            print(f"check-layers: {line}: includes another folder's private header (src/F/X.h is for F "
+                  f"alone: make it public in include/vdbpack/F/; docs/architecture.md)")
+        else:
+            print(f"check-layers: {line}: includes a folder above its own (layers, lowest first: "
+                  f"{', '.join(LAYERS)}; docs/architecture.md)")
     for line in gone:
         print(f"check-layers: {known_file.name} lists '{line}', which is no longer there: delete the line")
     if not new and not gone:

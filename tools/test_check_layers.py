@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Tests of tools/check-layers.py on small made-up trees: a downward include passes, a new
-upward one fails and is named, a listed one passes, a listed one that is gone fails."""
+upward one fails and is named, a listed one passes, a listed one that is gone fails, and
+another folder's private header (src/F/X.h) fails even when F is below."""
 import subprocess
 import sys
 import tempfile
@@ -54,5 +55,12 @@ with tempfile.TemporaryDirectory() as d:
     tree(d + "/e", private)
     rc, out = run(d + "/e")
     check(rc == 1 and "src/shape/M.cpp: container/C.h" in out, f"a private header include counts too: {rc} {out.strip()}")
+
+    lower = dict(down, **{"src/shape/L.h": "// private to shape\n",
+                          "src/container/V.cpp": '#include "shape/L.h"\n#include <vdbpack/shape/S.h>\n'})
+    tree(d + "/f", lower)
+    rc, out = run(d + "/f")
+    check(rc == 1 and "src/container/V.cpp: shape/L.h (private header)" in out and "S.h" not in out,
+          f"another folder's private header fails, even from above: {rc} {out.strip()}")
 
 sys.exit(1 if FAILS else 0)

@@ -1,7 +1,7 @@
 /// @file container/MeshVessel.cpp
 #include <vdbpack/container/Container.h>
 
-#include "shape/MeshLevelSet.h"
+#include <vdbpack/shape/MeshLevelSet.h>
 
 #include <vdbpack/Error.h>
 #include <vdbpack/shape/TriangleMesh.h>

@@ -4,7 +4,7 @@
 #include <vdbpack/shape/MeshShape.h>
 
 #include "shape/MeshCrossings.h"
-#include "shape/MeshLevelSet.h"
+#include <vdbpack/shape/MeshLevelSet.h>
 #include "shape/PosedMesh.h"
 
 #include <vdbpack/Error.h>

@@ -1,6 +1,7 @@
 /// @file shape/MeshLevelSet.h
-/// @brief Private: the signed-distance level set of a closed triangle mesh, shared by
-/// MeshShape (pellets) and MeshVessel (containers).
+/// @brief The signed-distance level set of a closed triangle mesh, shared by MeshShape
+/// (pellets) and MeshVessel (containers, a layer above). This header includes OpenVDB:
+/// include it only from .cpp files that need the level set.
 ///
 /// The level set is an OpenVDB FloatGrid built once with meshToSignedDistanceField(): a
 /// narrow band of signed distances (mm, negative inside) around the surface, constant
