@@ -28,7 +28,6 @@ namespace vdbpack {
 
 namespace {
 
-
 std::string kindNames(const Bed& bed)
 {
     std::string s;

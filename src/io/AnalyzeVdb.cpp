@@ -29,7 +29,6 @@ namespace vdbpack {
 
 namespace {
 
-
 /// The header of a .vdb as the analysis reads it: file metadata as text, the voxel_size
 /// metadata as a number, and the grids' names and types (no trees).
 struct VdbHeaderText {
