@@ -170,11 +170,8 @@ VoidageResult analyzePoses(const std::string& path, const Bed& bed, const Analys
         records[p].shape = kindOf[p]->shape->kind();
     }
     std::vector<PelletKindShape> kinds;
-    const PelletKind* largest = nullptr;
-    for (const PelletKind& k : bed.population.kinds) {
-        kinds.push_back({k.name, k.shape});
-        if (!largest || k.shape->dpv() > largest->shape->dpv()) largest = &k;
-    }
+    for (const PelletKind& k : bed.population.kinds) kinds.push_back({k.name, k.shape});
+    const PelletKind* largest = bed.population.largestKind();
     GridMeasureInput in;
     in.what = path;
     in.geometry.voxelSize = h;

@@ -18,8 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 
@@ -38,19 +37,13 @@ struct VdbHeaderText {
     std::map<std::string, double> gridVoxelSizeMeta;         ///< grid metadata voxel_size_mm
 };
 
-/// @return a double, float or numeric string metadata value; @a ok false for anything else
-double metaNumber(const openvdb::Metadata& m, bool& ok)
+/// @return true when all of @a text is a number, into @a v (metadataText() writes doubles
+///         and floats with 17 digits, so a number reads back exactly)
+bool parseNumber(const std::string& text, double& v)
 {
-    ok = true;
-    if (auto* d = dynamic_cast<const openvdb::DoubleMetadata*>(&m)) return d->value();
-    if (auto* f = dynamic_cast<const openvdb::FloatMetadata*>(&m)) return f->value();
-    if (auto* s = dynamic_cast<const openvdb::StringMetadata*>(&m)) {
-        char* end = nullptr;
-        const double v = std::strtod(s->value().c_str(), &end);
-        if (end != s->value().c_str() && *end == '\0') return v;
-    }
-    ok = false;
-    return 0;
+    char* end = nullptr;
+    v = std::strtod(text.c_str(), &end);
+    return end != text.c_str() && *end == '\0';
 }
 
 VdbHeaderText readHeader(const std::string& path)
@@ -59,14 +52,10 @@ VdbHeaderText readHeader(const std::string& path)
     VdbHeaderText hdr;
     for (auto it = file.metadata->beginMeta(); it != file.metadata->endMeta(); ++it) {
         if (!it->second) continue;
-        if (it->first == vdbkeys::VOXEL_SIZE) {
-            bool ok;
-            hdr.voxelSizeMeta = metaNumber(*it->second, ok);
-            if (!ok || !(hdr.voxelSizeMeta > 0))
-                throw AnalysisError(path + ": the file metadata voxel_size is not a positive number (" +
-                                    metadataText(*it->second) + ")");
-        }
-        hdr.meta[it->first] = metadataText(*it->second);
+        const std::string text = metadataText(*it->second);
+        if (it->first == vdbkeys::VOXEL_SIZE && (!parseNumber(text, hdr.voxelSizeMeta) || !(hdr.voxelSizeMeta > 0)))
+            throw AnalysisError(path + ": the file metadata voxel_size is not a positive number (" + text + ")");
+        hdr.meta[it->first] = text;
     }
     for (const openvdb::GridBase::Ptr& g : file.grids) {
         hdr.grids.emplace_back(g->getName(), g->valueType());
@@ -165,9 +154,8 @@ double metaNumberKey(const std::string& path, const VdbHeaderText& hdr, const ch
     auto it = hdr.meta.find(key);
     present = it != hdr.meta.end();
     if (!present) return 0;
-    char* end = nullptr;
-    const double v = std::strtod(it->second.c_str(), &end);
-    if (end == it->second.c_str() || *end != '\0' || !std::isfinite(v))
+    double v = 0;
+    if (!parseNumber(it->second, v) || !std::isfinite(v))
         throw AnalysisError(path + ": the metadata " + key + " is not a number (\"" + it->second + "\")");
     return v;
 }
@@ -280,10 +268,7 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
         for (const PelletKind& k : bed->population.kinds) kinds.push_back({k.name, k.shape});
 
     // Pellet diameters: options, metadata, or the bed file's largest pellet kind.
-    const PelletKind* largest = nullptr;
-    if (bed)
-        for (const PelletKind& k : bed->population.kinds)
-            if (!largest || k.shape->dpv() > largest->shape->dpv()) largest = &k;
+    const PelletKind* largest = bed ? bed->population.largestKind() : nullptr;
     bool present = false;
     if (opt.geometry.dpv > 0) {
         g.dpv = opt.geometry.dpv;

@@ -109,11 +109,8 @@ std::map<std::string, std::string> bedVdbMetadata(const Bed& bed)
     m[vdbkeys::BED_FILE_PATH] = bed.sourcePath;
     m[vdbkeys::EFFECTIVE_BED] = effectiveBedToml(bed);
     m[vdbkeys::PELLET_DIAMETER_DPV_MM] = formatNumber(bed.pelletDiameter(), 17);
-    // d_ps of the kind with the largest d_pv (the first such kind), as the analysis uses it.
-    const PelletKind* largest = nullptr;
-    for (const PelletKind& k : bed.population.kinds)
-        if (k.shape && (!largest || k.shape->dpv() > largest->shape->dpv())) largest = &k;
-    if (largest) m[vdbkeys::PELLET_DIAMETER_DPS_MM] = formatNumber(largest->shape->dps(), 17);
+    // d_ps of the kind with the largest d_pv, as the analysis uses it.
+    if (const PelletKind* largest = bed.population.largestKind()) m[vdbkeys::PELLET_DIAMETER_DPS_MM] = formatNumber(largest->shape->dps(), 17);
     m[vdbkeys::CONTAINER_KIND] = bed.container->kind();
     m[vdbkeys::CONTAINER_TEXT] = bed.container->describe();
     m[vdbkeys::CONTAINER_INNER_RADIUS_MM] = formatNumber(bed.container->innerRadius(), 17);

@@ -8,13 +8,18 @@
 
 namespace vdbpack {
 
+const PelletKind* Population::largestKind() const
+{
+    const PelletKind* largest = nullptr;
+    for (const PelletKind& k : kinds)
+        if (k.shape && (!largest || k.shape->dpv() > largest->shape->dpv())) largest = &k;
+    return largest;
+}
+
 double PackInput::pelletDiameter() const
 {
-    double d = 0;
-    for (const PelletKind& k : population.kinds) {
-        if (k.shape) d = std::max(d, k.shape->dpv());
-    }
-    return d;
+    const PelletKind* k = population.largestKind();
+    return k ? k->shape->dpv() : 0;
 }
 
 std::vector<long> kindCounts(const Population& pop)

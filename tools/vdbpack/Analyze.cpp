@@ -50,8 +50,7 @@ AnalysisParams analysisParams(const AnalyzeCliOptions& o, AnalysisParams params)
                       {o.endOpt, "end_exclusion", formatNumber(o.endExclusion, 17)}};
     for (const auto& s : shorthands)
         if (s.given->count())
-            applyAnalysisOverrides(params, {std::string("analysis.") + s.key + "=" + s.value},
-                                   std::string("--") + (s.key == std::string("end_exclusion") ? "end-exclusion" : s.key));
+            applyAnalysisOverrides(params, {std::string("analysis.") + s.key + "=" + s.value}, s.given->get_name());
     applyAnalysisOverrides(params, o.overrides, "vdbpack analyze");
     return params;
 }

@@ -35,6 +35,10 @@ struct Population {
     /// pellet diameters (largest d_pv): when the bed has settled more than this below
     /// fillHeight, feeding resumes (a top-up) until the surface reaches it again
     double fillTolerance = 0.75;
+
+    /// @return the first kind with the largest d_pv (the kind whose d_pv and d_ps lengths
+    ///         are expressed in), or null when no kind has a shape
+    const PelletKind* largestKind() const;
 };
 
 /// @return the number of pellets of each kind to feed: the kinds' counts when they have
