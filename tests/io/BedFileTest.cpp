@@ -31,6 +31,25 @@ TEST_F(BedFileTest, EveryShippedBedLoads)
     }
 }
 
+// tools/bench/scale-bench.sh packs this bed with 500 and 5,000 pellets and makes its tall
+// column by rewriting the height line: the bed must load, take both counts, hold 5,000
+// pellets even at a loose voidage, and keep the line the script rewrites.
+TEST_F(BedFileTest, ScaleBenchBedHoldsItsPelletsAndTheLineTheBenchRewrites)
+{
+    const fs::path p = VDBPACK_SOURCE_DIR "/tools/bench/scale-5000.toml";
+    const std::string text = readText(p);
+    EXPECT_NE(text.find("\nheight = 240.0 "), std::string::npos) << "the line scale-bench.sh rewrites";
+    Bed bed = loadBedFile(p.string());
+    ASSERT_TRUE(bed.container);
+    EXPECT_EQ(bed.population.totalCount, 5000L);
+    const double pellets = double(bed.population.totalCount) * bed.population.kinds.at(0).shape->volume();
+    const double looseHeight = pellets / ((1 - 0.45) * bed.container->freeArea(1.0)); // voidage 0.45
+    EXPECT_LT(looseHeight, bed.container->height() - bed.pelletDiameter());
+    EXPECT_GT(looseHeight, 0.5 * bed.container->height()) << "the column is not needlessly tall";
+    applyOverrides(bed, {"feed.count=500"});
+    EXPECT_EQ(bed.population.totalCount, 500L);
+}
+
 TEST_F(BedFileTest, ConventionalBedsFollowTable1)
 {
     const std::map<std::string, std::pair<double, std::string>> expected = {
