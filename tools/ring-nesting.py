@@ -21,6 +21,15 @@
       1 %, whether that neighbour also overlaps the ring's solid. A rigid-body solver with
       triangle-mesh contacts lets pellets interpenetrate; this tells an edge held in a hole
       from a pellet sunk into another (docs/engine.md, "What the beds show").
+
+  tools/ring-nesting.py accounting TABLE1.csv [--samples N]
+      For the ring beds of a Table 1 file (data/reference/caulkin2009-table1.csv: measured,
+      DigiPac and DigiCGP voidages), the envelope solid share and its gain over the
+      solid-cylinder bed, and the share f of every hole that other pellets' solid would
+      have to fill for the gain to come from the holes alone (the union of the envelopes
+      packing as the solid cylinders do). Beside it, the share filled when both mouths of
+      every hole hold a tilted neighbour at its deepest seat (the `seat` search): what
+      edges in holes can give.
 """
 
 import argparse
@@ -45,11 +54,11 @@ def ring_points(radius, hole, height, n, rng):
     return np.stack([r * np.cos(a), r * np.sin(a), rng.uniform(-height / 2, height / 2, n)], 1)
 
 
-def seat(args):
-    R, r, H = args.diameter / 2, args.hole / 2, args.height / 2
-    if not 0 < r < R:
-        die(f"hole diameter {args.hole} mm must lie between 0 and the diameter {args.diameter} mm")
-    pts = ring_points(R, r, 2 * H, 200000, np.random.default_rng(0))
+def deepest_seat(R, r, H, samples=200000):
+    """Ring B (outer radius R, hole radius r, half-height H), tilted, on ring A lying flat:
+    the most B's centre sinks below its seat on a closed face, and the tilt, offset and
+    share of B's volume inside A's hole at that seat: (depth mm, tilt deg, offset mm, share)."""
+    pts = ring_points(R, r, 2 * H, samples, np.random.default_rng(0))
 
     def floor(x, y, open_hole):
         """Lowest height a point above (x, y) may have: A's top face, or its hole's bottom."""
@@ -71,7 +80,14 @@ def seat(args):
             if np.isfinite(z_closed) and z_closed - z_open > best[0]:
                 inside = (np.hypot(x, y) < r) & (w[:, 2] + z_open < H)
                 best = (z_closed - z_open, np.degrees(tilt), dx, inside.mean())
-    depth, tilt, dx, frac = best
+    return best
+
+
+def seat(args):
+    R, r, H = args.diameter / 2, args.hole / 2, args.height / 2
+    if not 0 < r < R:
+        die(f"hole diameter {args.hole} mm must lie between 0 and the diameter {args.diameter} mm")
+    depth, tilt, dx, frac = deepest_seat(R, r, H)
     volume = np.pi * (R * R - r * r) * 2 * H
     print(f"ring {args.diameter:g} x {args.height:g} mm, hole {args.hole:g} mm: a tilted ring's centre "
           f"sinks at most {depth:.2f} mm ({100 * depth / (2 * H):.1f} % of the height) deeper than on "
@@ -180,6 +196,38 @@ def overlap(args):
               + (f" (median overlap {np.median(ov):.1f} mm^3)" if len(nests) else ""))
 
 
+def accounting(args):
+    try:
+        rows = {r["bed"]: r for r in csv.DictReader(open(args.table))}
+        cols = {"measured": "measured_bulk_voidage", "DigiPac": "digipac_bulk_voidage", "DigiCGP": "digicgp_bulk_voidage"}
+        beds = {b: (float(r["pellet_diameter_mm"]), float(r["pellet_height_mm"]), int(r["hole_count"]),
+                    float(r["hole_diameter_mm"]), {k: float(r[c]) for k, c in cols.items()}) for b, r in rows.items()}
+    except (OSError, KeyError, ValueError) as e:
+        die(f"{args.table}: {e!r} (expected the columns of data/reference/caulkin2009-table1.csv)")
+    solid = [b for b, v in beds.items() if v[2] == 0]
+    rings = [b for b, v in beds.items() if v[2] == 1 and v[3] > 0]
+    if len(solid) != 1 or not rings:
+        die(f"{args.table}: needs one solid-cylinder bed (hole_count 0) and at least one ring bed (hole_count 1)")
+    if args.samples < 1000:
+        die(f"--samples {args.samples}: at least 1000 points")
+    base = beds[solid[0]][4]
+    print(f"envelope solid share = (1 - voidage) / (1 - (d_i/d)^2); gain over {solid[0]}'s; f needed = share of "
+          f"each hole that other pellets' solid must fill for the gain to come from the holes alone; f at seats = "
+          f"both mouths of every hole holding a tilted neighbour at its deepest seat (`seat`)")
+    print("| bed | source | hole share | envelope share | gain | f needed | f at seats |")
+    print("|---|---|---|---|---|---|---|")
+    for b in rings:
+        d, height, _, di, eps = beds[b]
+        h = (di / d) ** 2
+        R, r, H = d / 2, di / 2, height / 2
+        share = deepest_seat(R, r, H, args.samples)[3]
+        seats = 2 * share * np.pi * (R * R - r * r) / (np.pi * r * r)  # B's volume in the hole over the hole's
+        for source, voidage in eps.items():
+            env, ref = (1 - voidage) / (1 - h), 1 - base[source]
+            need = (1 - ref / env) / h
+            print(f"| {b} | {source} | {h:.4f} | {env:.3f} | {env / ref:.3f} | {need:.2f} | {seats:.3f} |")
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
@@ -198,6 +246,10 @@ def main():
     o.add_argument("--hole", type=float, default=0.0, help="hole diameter in mm (default 0: solid cylinders)")
     o.add_argument("--samples", type=int, default=20000, help="Monte Carlo points per pellet (default 20000)")
     o.set_defaults(run=overlap)
+    a = sub.add_parser("accounting", help="how much of each hole a ring bed's envelope gain needs filled")
+    a.add_argument("table", help="Table 1 file (data/reference/caulkin2009-table1.csv)")
+    a.add_argument("--samples", type=int, default=200000, help="points of the seat search per ring (default 200000)")
+    a.set_defaults(run=accounting)
     args = p.parse_args()
     args.run(args)
 

@@ -2,7 +2,8 @@
 """Tests of tools/ring-nesting.py overlap on pose tables whose answers are known:
 coaxial rings sunk into each other by a given depth (overlap share = depth / height),
 rings offset sideways and sunk (each fills the other's hole and overlaps its solid),
-the same pair just apart (nothing), and a malformed table (a clear error, exit 1)."""
+the same pair just apart (nothing), and a malformed table (a clear error, exit 1); and
+`accounting` on a made-up Table 1 whose ring bed was built for a known hole fill."""
 import math
 import re
 import subprocess
@@ -75,5 +76,43 @@ with tempfile.TemporaryDirectory() as d:
     bad.write_text("id,x_mm,y_mm,z_mm\n0,0,0,6\n1,0,0,20\n")
     rc, out, err = run(bad)
     check(rc == 1 and "bad.csv" in err and "qw" in err, f"malformed table: exit {rc}, message {err.strip()!r}")
+
+def accounting(path):
+    p = subprocess.run([sys.executable, str(TOOL), "accounting", str(path), "--samples", "20000"],
+                       capture_output=True, text=True)
+    return p.returncode, p.stdout, p.stderr
+
+
+HEADER = ("bed,shape,pellet_diameter_mm,pellet_height_mm,hole_count,hole_diameter_mm,d_pv_mm,column_inner_diameter_mm,"
+          "d_t_over_d_pv,bed_height_mm,measured_trials,measured_bulk_voidage,measured_stdev,digipac_bulk_voidage,"
+          "digipac_stdev,digicgp_bulk_voidage,digicgp_stdev")
+
+with tempfile.TemporaryDirectory() as d:
+    # A solid-cylinder bed at 0.38 and a ring bed (6 mm hole in 12.7 mm) whose envelopes'
+    # union packs as the cylinders do with 20 % of every hole filled: envelope share
+    # 0.62 / (1 - 0.2 h), voidage 1 - that (1 - h). The same ring bed at the cylinders'
+    # envelope share needs no fill. DigiPac and DigiCGP columns carry those two cases.
+    h = (6 / 12.7) ** 2
+    filled = 1 - 0.62 / (1 - 0.2 * h) * (1 - h)
+    plain = 1 - 0.62 * (1 - h)
+    rows = [HEADER, "A,solid cylinder,12.7,12.7,0,0,14.5,103,7.1,56,5,0.38,0.02,0.38,0.02,0.38,0.02",
+            f"B,ring,12.7,12.7,1,6,13.4,103,7.7,60,5,{filled},0.01,{plain},0.01,{filled},0.01"]
+    table1 = Path(d) / "table1.csv"
+    table1.write_text("\n".join(rows) + "\n")
+    rc, out, err = accounting(table1)
+    lines = {tuple(c.strip() for c in l.strip("|").split("|")[:2]): [c.strip() for c in l.strip("|").split("|")]
+             for l in out.splitlines() if l.startswith("| B ")}
+    check(rc == 0 and len(lines) == 3, f"accounting: exit 0 and three rows for the ring bed ({err.strip()})")
+    m, p = lines.get(("B", "measured")), lines.get(("B", "DigiPac"))
+    check(m is not None and m[5] == "0.20" and abs(float(m[4]) - 1 / (1 - 0.2 * h)) < 0.002,
+          f"accounting: the bed built for f = 0.20 needs 0.20, gain 1/(1 - 0.2 h) = {1 / (1 - 0.2 * h):.3f}: {m}")
+    check(p is not None and p[5] in ("0.00", "-0.00") and p[4] == "1.000", f"accounting: the plain bed needs none: {p}")
+    seats = float(m[6]) if m else -1
+    # 20,000 points give 0.038, the default 200,000 (and 400,000) 0.024.
+    check(0.01 < seats < 0.05, f"accounting: edges at their deepest seats fill 1-5 % of a hole, far less than 0.20 ({seats})")
+    # No solid-cylinder bed: exit 1, the file named.
+    table1.write_text("\n".join([HEADER, rows[2]]) + "\n")
+    rc, out, err = accounting(table1)
+    check(rc == 1 and "table1.csv" in err and "solid-cylinder" in err, f"accounting without HC1: exit {rc}, {err.strip()!r}")
 
 sys.exit(1 if FAILS else 0)
