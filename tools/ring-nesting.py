@@ -210,6 +210,10 @@ def accounting(args):
         die(f"{args.table}: needs one solid-cylinder bed (hole_count 0) and at least one ring bed (hole_count 1)")
     if args.samples < 1000:
         die(f"--samples {args.samples}: at least 1000 points")
+    for b in rings:
+        if beds[b][:2] != beds[solid[0]][:2]:
+            die(f"{args.table}: ring bed {b} is {beds[b][0]:g} x {beds[b][1]:g} mm, the solid-cylinder bed "
+                f"{solid[0]} {beds[solid[0]][0]:g} x {beds[solid[0]][1]:g} mm: their envelopes must be the same cylinder")
     base = beds[solid[0]][4]
     print(f"envelope solid share = (1 - voidage) / (1 - (d_i/d)^2); gain over {solid[0]}'s; f needed = share of "
           f"each hole that other pellets' solid must fill for the gain to come from the holes alone; f at seats = "

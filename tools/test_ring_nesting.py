@@ -110,6 +110,10 @@ with tempfile.TemporaryDirectory() as d:
     seats = float(m[6]) if m else -1
     # 20,000 points give 0.038, the default 200,000 (and 400,000) 0.024.
     check(0.01 < seats < 0.05, f"accounting: edges at their deepest seats fill 1-5 % of a hole, far less than 0.20 ({seats})")
+    # A ring bed of another outer size cannot be compared: exit 1, both sizes named.
+    table1.write_text("\n".join([HEADER, rows[1], rows[2].replace("B,ring,12.7,12.7", "B,ring,10,12.7")]) + "\n")
+    rc, out, err = accounting(table1)
+    check(rc == 1 and "10 x 12.7 mm" in err and "12.7 x 12.7 mm" in err, f"accounting, other envelope: exit {rc}, {err.strip()!r}")
     # No solid-cylinder bed: exit 1, the file named.
     table1.write_text("\n".join([HEADER, rows[2]]) + "\n")
     rc, out, err = accounting(table1)
