@@ -12,6 +12,8 @@
 #   --voxel    voxel size in mm (default: the bed file's 0.4, 15 voxels per d_pv)
 #   --repeats  runs of each bed, seeds 1..N; medians are printed (default 1)
 #   --threads  worker threads (default 2)
+#   --build    the build folder holding bin/vdbpack (default build/)
+#   --out      the results folder (default a new folder under $TMPDIR)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
 build="$here/build"
@@ -28,7 +30,7 @@ while [ $# -gt 0 ]; do
     --threads) threads="${2:-}"; shift 2 ;;
     --build) build="${2:-}"; shift 2 ;;
     --out) out="${2:-}"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) awk 'NR > 1 && !/^#/ { exit } NR > 1 { sub(/^# ?/, ""); print }' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
