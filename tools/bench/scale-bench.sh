@@ -77,18 +77,17 @@ for name in ("n500", "n5000", "n500-tall"):
         run = json.load(open(os.path.join(root, d, "run.json")))
         runs.append(dict(wall=float(wall), cpu=float(user) + float(sys_), rss=float(rss) / 1024,
                          occ=run["occupancy_memory_mb"], fed=run["pellets_fed"], steps=run["steps"],
-                         top=run["bed_top_mm"], stopped=run["stopped"]))
+                         top=run["bed_top_mm"], stopped=run["stopped"],
+                         per=1000 * float(wall) / run["pellets_fed"]))
     rows[name] = runs
 med = lambda rs, k: statistics.median(r[k] for r in rs)
 print("| bed | runs | pellets | steps | bed top mm | wall s | cpu s | peak MB | occupancy MB | wall ms per pellet | stopped |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for name, rs in rows.items():
-    per = statistics.median(1000 * r["wall"] / r["fed"] for r in rs)
     print(f"| {name} | {len(rs)} | {med(rs, 'fed'):.0f} | {med(rs, 'steps'):.0f} | {med(rs, 'top'):.1f} | "
-          f"{med(rs, 'wall'):.1f} | {med(rs, 'cpu'):.1f} | {med(rs, 'rss'):.0f} | {med(rs, 'occ'):.2f} | {per:.1f} | "
+          f"{med(rs, 'wall'):.1f} | {med(rs, 'cpu'):.1f} | {med(rs, 'rss'):.0f} | {med(rs, 'occ'):.2f} | {med(rs, 'per'):.1f} | "
           f"{','.join(sorted(set(r['stopped'] for r in rs)))} |")
-per = lambda n: statistics.median(r["wall"] / r["fed"] for r in rows[n])
-print(f"\nwall time per pellet, 5,000 / 500: {per('n5000') / per('n500'):.2f} (target <= 1.3)")
+print(f"\nwall time per pellet, 5,000 / 500: {med(rows['n5000'], 'per') / med(rows['n500'], 'per'):.2f} (target <= 1.3)")
 print(f"peak memory, 2,400 mm column / 240 mm column (500 pellets): "
       f"{med(rows['n500-tall'], 'rss') / med(rows['n500'], 'rss'):.2f} (target <= 2); "
       f"occupancy {med(rows['n500-tall'], 'occ') / med(rows['n500'], 'occ'):.2f}")
