@@ -162,6 +162,14 @@ PosedColumns::PosedColumns(const Shape& shape, const Pose& pose, double h) : mSh
     mK1 = mCk + int32_t(std::ceil((mFrac.z() + r) / h));
     mBodyFromWorld = pose.rotation.conjugate().toRotationMatrix();
     mR2 = (r + h) * (r + h);
+    // The columns the body's world box reaches. The margin (a millionth of the bounding
+    // radius) is far above the rounding of the box and of the shapes' line tests, so a
+    // column outside holds no sample inside the body: skipping it changes no voxel.
+    const Vec3d e = shape.worldHalfExtents(mBodyFromWorld.transpose()).array() + 1e-6 * (r + h);
+    mBI0 = std::max(mI0, mCi + int32_t(std::ceil((mFrac.x() - e.x()) / h)));
+    mBI1 = std::min(mI1, mCi + int32_t(std::floor((mFrac.x() + e.x()) / h)));
+    mBJ0 = std::max(mJ0, mCj + int32_t(std::ceil((mFrac.y() - e.y()) / h)));
+    mBJ1 = std::min(mJ1, mCj + int32_t(std::floor((mFrac.y() + e.y()) / h)));
 }
 
 PosedColumns::~PosedColumns() = default;
@@ -194,7 +202,7 @@ void PosedColumns::column(int32_t i, int32_t j, std::vector<Span>& runs) const
 
 bool PosedColumns::contains(int32_t i, int32_t j, int32_t k) const
 {
-    if (i < mI0 || i > mI1 || j < mJ0 || j > mJ1 || k < mK0 || k > mK1) return false;
+    if (i < mBI0 || i > mBI1 || j < mBJ0 || j > mBJ1 || k < mK0 || k > mK1) return false;
     thread_local std::vector<Span> runs;
     column(i, j, runs);
     for (const Span& s : runs)
@@ -205,10 +213,13 @@ bool PosedColumns::contains(int32_t i, int32_t j, int32_t k) const
 bool voxelizeInto(VoxelSet& set, const Shape& shape, const Pose& pose, double h, const ColumnCheck& check)
 {
     const PosedColumns cols(shape, pose, h);
-    set.reset(cols.i0(), cols.j0(), cols.i1() - cols.i0() + 1, cols.j1() - cols.j0() + 1);
+    // Only the columns that the body's box reaches can hold voxels: the set spans them
+    // alone, in the same (i, j) order, so a check sees the same columns in the same order
+    // as over the whole index box.
+    set.reset(cols.bodyI0(), cols.bodyJ0(), cols.bodyI1() - cols.bodyI0() + 1, cols.bodyJ1() - cols.bodyJ0() + 1);
     thread_local std::vector<Span> runs;
-    for (int32_t i = cols.i0(); i <= cols.i1(); ++i) {
-        for (int32_t j = cols.j0(); j <= cols.j1(); ++j) {
+    for (int32_t i = cols.bodyI0(); i <= cols.bodyI1(); ++i) {
+        for (int32_t j = cols.bodyJ0(); j <= cols.bodyJ1(); ++j) {
             cols.column(i, j, runs);
             if (check && !runs.empty() && !check(i, j, runs.data(), runs.data() + runs.size())) return false;
             set.addColumn(runs.data(), runs.data() + runs.size());

@@ -5,6 +5,7 @@
 #include "packing/Probe.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <utility>
 
@@ -53,13 +54,15 @@ void commitTurns(Occupancy& occ, std::vector<PelletState>& pellets, std::vector<
     //    different: a move's new voxels were free at the start of the step (so they are no
     //    other pellet's old voxels) and overlap no other accepted move's new voxels (1.).
     //    Only 64-voxel words are shared, and they are updated atomically, so the grid ends
-    //    the same whatever the order (docs/engine.md, "One step").
+    //    the same whatever the order (docs/engine.md, "One step"). On one thread nothing
+    //    runs at the same time, and plain writes set the same bits.
+    const WriteMode mode = tbb::this_task_arena::max_concurrency() > 1 ? WriteMode::Shared : WriteMode::Exclusive;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, moved.size(), 1), [&](const tbb::blocked_range<size_t>& r) {
         for (size_t m = r.begin(); m != r.end(); ++m) {
             const size_t idx = moved[m].second;
             PelletState& st = pellets[idx];
             Proposal& p = proposals[idx];
-            moveSet(occ, st.solid, st.anchor, newSolid(idx), p.anchor, WriteMode::Shared);
+            moveSet(occ, st.solid, st.anchor, newSolid(idx), p.anchor, mode);
             st.anchor = p.anchor;
             if (p.rotated) {
                 std::swap(st.solid, p.solid);

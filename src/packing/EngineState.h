@@ -17,6 +17,14 @@ namespace vdbpack::detail {
 
 inline bool sameIjk(const Ijk& a, const Ijk& b) { return a.i == b.i && a.j == b.j && a.k == b.k; }
 
+/// The columns lo .. hi about the anchor, along x and along y alike, that the bounding
+/// sphere of a pellet at its anchor pose reaches (PosedColumns' index box; the same for
+/// every rotation). The lock test and the feeder's orifice use this box, not the solid's
+/// (which spans only the columns the body's box reaches, and turns with the pellet).
+struct Reach {
+    int32_t lo = 0, hi = -1;
+};
+
 /// One pellet in the column.
 struct PelletState {
     int id = 0;
@@ -27,6 +35,7 @@ struct PelletState {
     VoxelSet solid;             ///< voxels relative to the anchor
     PelletStatus status = PelletStatus::Falling;
     int32_t refK = 0;           ///< settling reference height (voxel index of the COM)
+    Reach reach;                ///< columns about the anchor that the bounding sphere reaches
     int still = 0;              ///< steps since the pellet last sank below the reference
 };
 
@@ -73,6 +82,21 @@ inline Pose anchorPose(const Quatd& rotation, double h)
     pose.com = Vec3d::Constant(voxelCentre(0, h));
     pose.rotation = rotation;
     return pose;
+}
+
+/// @return the Reach of @a shape on the lattice of edge @a h
+inline Reach sphereReach(const Shape& shape, double h)
+{
+    const PosedColumns cols(shape, anchorPose(Quatd::Identity(), h), h);
+    return {cols.i0(), cols.i1()};
+}
+
+/// @return the box of the columns that the pellet's bounding sphere reaches, over the
+///         heights of its solid
+inline Box reachBoxOf(const PelletState& st)
+{
+    return Box{{st.anchor.i + st.reach.lo, st.anchor.j + st.reach.lo, st.solid.kMin() + st.anchor.k},
+               {st.anchor.i + st.reach.hi, st.anchor.j + st.reach.hi, st.solid.kMax() + st.anchor.k}};
 }
 
 } // namespace vdbpack::detail

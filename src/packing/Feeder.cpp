@@ -98,8 +98,8 @@ void Feeder::feed(int64_t step, const std::vector<PelletState>& pellets, int32_t
 
     // A random free position in the hopper orifice, drop height above the bed surface.
     const VoxelSet& s = mPendingSolid;
-    const int32_t halfI = std::max(-s.i0(), s.i0() + s.ni() - 1), halfJ = std::max(-s.j0(), s.j0() + s.nj() - 1);
-    const double reach = (std::max(halfI, halfJ) + 1) * mH;
+    const Reach r = sphereReach(*mBed.population.kinds[size_t(mPendingKind)].shape, mH);
+    const double reach = (std::max(-r.lo, r.hi) + 1) * mH;
     const double radius = std::max(0.0, params.orificeRatio * mBed.container->innerRadius() - reach);
     const int32_t surface = surfaceK == INT32_MIN ? -1 : surfaceK;
     int32_t k = surface + 1 + int32_t(std::ceil(params.dropHeight * mD / mH)) - s.kMin();

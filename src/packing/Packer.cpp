@@ -213,7 +213,7 @@ void Engine::lock()
     for (size_t idx : mMobile) {
         const PelletState& st = mPellets[idx];
         if (st.status != PelletStatus::AtRest && st.status != PelletStatus::Locked)
-            moving.push_back(detail::boxOf(st.solid, st.anchor));
+            moving.push_back(detail::reachBoxOf(st));
         else if (st.status == PelletStatus::AtRest && voxelCentre(st.anchor.k, mH) < lockBelow)
             anyCandidate = true;
     }
@@ -222,7 +222,7 @@ void Engine::lock()
     for (size_t idx : mMobile) {
         const PelletState& st = mPellets[idx];
         if (st.status != PelletStatus::AtRest || voxelCentre(st.anchor.k, mH) >= lockBelow) continue;
-        const detail::Box box = detail::boxOf(st.solid, st.anchor);
+        const detail::Box box = detail::reachBoxOf(st);
         if (std::none_of(moving.begin(), moving.end(), [&](const detail::Box& b) { return b.touches(box); }))
             lock.push_back(idx);
     }
@@ -269,6 +269,7 @@ bool Engine::place(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk
     st.rotation = rotation;
     st.solid = s;
     st.refK = at.k;
+    st.reach = detail::sphereReach(*st.shape, mH);
     detail::writeSet(mOcc, st.solid, st.anchor, true);
     mPellets.push_back(std::move(st));
     mProposals.emplace_back();

@@ -102,6 +102,19 @@ bool discInterval(double px, double py, double dx, double dy, double a2, double 
     return true;
 }
 
+/// Half-extents along the world axes of a cylinder of radius @a r and half-height
+/// @a halfHeight about its centre, its axis the body z of @a worldFromBody: along a world
+/// axis with axis component c, |c| halfHeight + r sqrt(1 - c^2).
+Vec3d cylinderHalfExtents(const Eigen::Matrix3d& worldFromBody, double r, double halfHeight)
+{
+    Vec3d e;
+    for (int w = 0; w < 3; ++w) {
+        const double c = worldFromBody(w, 2);
+        e[w] = std::abs(c) * halfHeight + r * std::sqrt(std::max(0.0, 1.0 - c * c));
+    }
+    return e;
+}
+
 /// Insertion sort by interval start (the lists are a handful of entries).
 template <typename It>
 void sortByStart(It first, It last)
@@ -232,6 +245,11 @@ ShapePtr Cylinder::envelope() const
 }
 
 double Cylinder::boundingRadius() const { return std::hypot(0.5 * mD, 0.5 * mH); }
+
+Vec3d Cylinder::worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const
+{
+    return cylinderHalfExtents(worldFromBody, 0.5 * mD, 0.5 * mH);
+}
 
 double Cylinder::minWidth() const { return std::min(mD, mH); }
 
@@ -426,6 +444,13 @@ double LobedExtrudate::surfaceArea() const
 }
 
 double LobedExtrudate::boundingRadius() const { return std::hypot(mRc + 0.5 * mDl, 0.5 * mL); }
+
+Vec3d LobedExtrudate::worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const
+{
+    // Every lobe lies within the circle of radius r_c + d_l / 2 about the axis, and the
+    // core polygon (its corners the lobe centres) within the circle of radius r_c.
+    return cylinderHalfExtents(worldFromBody, mRc + 0.5 * mDl, 0.5 * mL);
+}
 
 double LobedExtrudate::minWidth() const
 {

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace vdbpack {
 
@@ -42,9 +44,26 @@ std::unique_ptr<LatticeColumns> Shape::latticeColumns(const PosedLattice& lattic
     return std::make_unique<SampledColumns>(*this, lattice);
 }
 
+Vec3d Shape::worldHalfExtents(const Eigen::Matrix3d&) const { return Vec3d::Constant(boundingRadius()); }
+
 double Shape::dpv() const { return std::cbrt(6.0 * volume() / M_PI); }
 
 double Shape::dps() const { return 6.0 * volume() / surfaceArea(); }
+
+namespace {
+
+/// Append the run [a, b] with one 64-bit store. Written as two 32-bit halves (as
+/// push_back({a, b}) compiles) the run is read back soon after as one 64-bit word
+/// (PosedColumns::column() shifts the runs two lanes at a time), a load that the CPU
+/// cannot forward from the two stores; that stall took a fifth of a rotation trial.
+inline void appendSpan(std::vector<Span>& runs, int32_t a, int32_t b)
+{
+    static_assert(sizeof(Span) == sizeof(uint64_t), "Span is two 32-bit ints");
+    const uint64_t word = __builtin_bit_cast(uint64_t, Span{a, b});
+    std::memcpy(&runs.emplace_back(), &word, sizeof word);
+}
+
+} // namespace
 
 void runsFromIntervals(const std::vector<Interval>& intervals, double t0, double dt, int n,
                        std::vector<Span>& runs)
@@ -61,7 +80,7 @@ void runsFromIntervals(const std::vector<Interval>& intervals, double t0, double
         if (runs.size() > first && runs.back().z1 >= a - 1) {
             runs.back().z1 = std::max(runs.back().z1, b);
         } else {
-            runs.push_back({a, b});
+            appendSpan(runs, a, b);
         }
     }
 }

@@ -397,6 +397,43 @@ TEST_P(AnalyticShapeCase, BoundingRadiusIsMaxSurfaceDistance)
     }
 }
 
+/// worldHalfExtents() holds the turned body: no surface sample (20,000) and no inside
+/// point (of 2,500 random ones per rotation) lies beyond it along a world axis, for 20 random rotations
+/// and the two axis-aligned ones. For the cylinder family it is the exact box (the largest
+/// sample, which sits on a rim, reaches it to 1e-3 relative); for extrudates it is the box
+/// of the lobes' circumscribed cylinder, so only an upper bound, within the bounding
+/// sphere's box.
+TEST_P(AnalyticShapeCase, WorldHalfExtentsHoldTheTurnedBody)
+{
+    const ShapeCase& sc = shapeCase(GetParam());
+    const ShapePtr shape = sc.make();
+    std::mt19937 rng(23);
+    const std::vector<Vec3d> pts = surfaceSamples(*shape, rng, 20000);
+    ASSERT_GT(pts.size(), 5000u);
+    const bool exact = dynamic_cast<const LobedExtrudate*>(shape.get()) == nullptr;
+    const double R = shape->boundingRadius();
+    std::uniform_real_distribution<double> u(-R, R);
+    std::vector<Quatd> rotations{Quatd::Identity(), Quatd(Eigen::AngleAxisd(0.5 * PI, Vec3d::UnitX()))};
+    for (int q = 0; q < 20; ++q) rotations.push_back(randomRotation(rng));
+    for (size_t q = 0; q < rotations.size(); ++q) {
+        const Eigen::Matrix3d worldFromBody = rotations[q].toRotationMatrix();
+        const Vec3d e = shape->worldHalfExtents(worldFromBody);
+        Vec3d reached = Vec3d::Zero();
+        for (const Vec3d& p : pts) reached = reached.cwiseMax((worldFromBody * p).cwiseAbs());
+        for (int w = 0; w < 3; ++w) {
+            EXPECT_LE(reached[w], e[w] * (1 + 1e-12) + 1e-12) << "rotation " << q << " axis " << w;
+            EXPECT_LE(e[w], R * (1 + 1e-12)) << "rotation " << q << " axis " << w;
+            if (exact) EXPECT_GT(reached[w], e[w] * (1 - 1e-3)) << "rotation " << q << " axis " << w;
+        }
+        for (int n = 0; n < 2500; ++n) {
+            const Vec3d p(u(rng), u(rng), u(rng));
+            if (!shape->contains(p)) continue;
+            const Vec3d w = (worldFromBody * p).cwiseAbs();
+            ASSERT_TRUE((w.array() <= e.array() * (1 + 1e-12) + 1e-12).all()) << p.transpose() << " rotation " << q;
+        }
+    }
+}
+
 /// insideRuns() equals contains() at every sample, for random lines, lines parallel to
 /// the body axis (exactly and nearly) and lines perpendicular to it. Exact equality.
 TEST_P(AnalyticShapeCase, InsideRunsAgreeWithContains)

@@ -90,11 +90,21 @@ public:
     PosedColumns(const PosedColumns&) = delete;
     PosedColumns& operator=(const PosedColumns&) = delete;
 
-    /// Index box of the columns that can hold voxels.
+    /// Index box of the columns that the bounding sphere reaches (about the voxel holding
+    /// the COM, so the same for every rotation of a pose; the engine's lock test uses it).
     int32_t i0() const { return mI0; }
     int32_t i1() const { return mI1; }
     int32_t j0() const { return mJ0; }
     int32_t j1() const { return mJ1; }
+
+    /// Index box of the columns that the body's world box (Shape::worldHalfExtents())
+    /// reaches: every column outside it is empty. It lies inside the index box, and may
+    /// be empty (i1 < i0) where the body holds no voxel centre. A voxelised set spans
+    /// these columns (VoxelSet::i0() .. are bodyI0() ..).
+    int32_t bodyI0() const { return mBI0; }
+    int32_t bodyI1() const { return mBI1; }
+    int32_t bodyJ0() const { return mBJ0; }
+    int32_t bodyJ1() const { return mBJ1; }
 
     /// The runs (absolute k) of column (i, j), which must lie in the index box, into
     /// @a runs (cleared first).
@@ -106,6 +116,7 @@ private:
     const Shape& mShape;
     double mH;
     int32_t mCi, mCj, mCk, mI0, mI1, mJ0, mJ1, mK0, mK1;
+    int32_t mBI0, mBI1, mBJ0, mBJ1;
     Vec3d mFrac;
     Eigen::Matrix3d mBodyFromWorld;
     double mR2;

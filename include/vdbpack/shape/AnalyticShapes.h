@@ -49,6 +49,7 @@ public:
     double volume() const override;
     double surfaceArea() const override;
     double boundingRadius() const override;
+    Vec3d worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const override;
     double minWidth() const override;
     bool contains(const Vec3d& p) const override;
     void insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,
@@ -93,6 +94,7 @@ public:
     double volume() const override;
     double surfaceArea() const override;
     double boundingRadius() const override;
+    Vec3d worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const override;
     double minWidth() const override;
     bool contains(const Vec3d& p) const override;
     void insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,

@@ -72,6 +72,12 @@ public:
     ///         cylinder; used to refuse voxel sizes that resolve a pellet too coarsely
     virtual double minWidth() const = 0;
 
+    /// @return the half-extents (mm) along the world axes of a box about the COM that holds
+    ///         the whole body turned by @a worldFromBody. The voxeliser skips the lattice
+    ///         columns outside it. The default is the bounding sphere's (boundingRadius()
+    ///         on every axis); a shape with a tighter analytic box overrides it.
+    virtual Vec3d worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const;
+
     /// @return true when the body-frame point p (mm) lies inside the solid
     virtual bool contains(const Vec3d& pBody) const = 0;
 
