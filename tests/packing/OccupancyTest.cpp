@@ -135,6 +135,64 @@ TEST(OccupancyTest, ProbeVerticalMoveVisitsWhatProbeDifferenceVisits)
     }
 }
 
+TEST(OccupancyTest, MoveSetLeavesTheSetAtItsNewPlace)
+{
+    // A body moved in a grid that holds other voxels ends as the body written afresh at
+    // its new place, the others untouched: one voxel up and down (touching runs too),
+    // sideways, diagonally, further along z, and turned (another set), in both write
+    // modes.
+    const double h = 0.5;
+    Pose rel;
+    rel.com = Vec3d(0.25, 0.25, 0.25);
+    rel.rotation = Quatd(Eigen::AngleAxisd(1.1, Vec3d(1, 0.3, 0).normalized()));
+    const VoxelSet ring = voxelize(*makeRing(6.0, 6.0, 2.4), rel, h);
+    rel.rotation = Quatd(Eigen::AngleAxisd(0.4, Vec3d(0.2, 1, 0).normalized()));
+    const VoxelSet turned = voxelize(*makeRing(6.0, 6.0, 2.4), rel, h);
+    VoxelSet touching;
+    touching.reset(-2, -2, 4, 4);
+    for (int n = 0; n < 16; ++n) {
+        const std::vector<Span> runs{{-6, -3}, {-2, 1}, {3, 4}, {6, 6}, {7, 9}};
+        touching.addColumn(runs.data(), runs.data() + (n % 3 == 0 ? 1 : n % 3 == 1 ? 3 : 5));
+    }
+    touching.finish();
+    struct Move {
+        const VoxelSet* from;
+        const VoxelSet* to;
+        Ijk by;
+    };
+    const std::vector<Move> moves{{&ring, &ring, {0, 0, -1}}, {&ring, &ring, {0, 0, 1}},
+                                  {&touching, &touching, {0, 0, -1}}, {&touching, &touching, {0, 0, 1}},
+                                  {&ring, &ring, {1, 0, 0}}, {&ring, &ring, {0, -1, 0}},
+                                  {&ring, &ring, {1, -1, -1}}, {&ring, &ring, {0, 0, -3}},
+                                  {&touching, &touching, {0, 0, 2}}, {&ring, &turned, {0, 0, -1}}};
+    std::mt19937 rng(5);
+    std::vector<Ijk> others;
+    for (int n = 0; n < 2000; ++n) others.push_back({int(rng() % 40) - 20, int(rng() % 40) - 20, int(rng() % 60) - 20});
+    const Ijk at{1, -2, 0};
+    for (size_t m = 0; m < moves.size(); ++m) {
+        for (const auto mode : {detail::WriteMode::Exclusive, detail::WriteMode::Shared}) {
+            const Move& mv = moves[m];
+            const Ijk to{at.i + mv.by.i, at.j + mv.by.j, at.k + mv.by.k};
+            Occupancy moved(-24, -24, 48, 48, -24, 44), fresh(-24, -24, 48, 48, -24, 44);
+            moved.allocateThrough(44);
+            // Other bodies' voxels, kept clear of both places of the moving body.
+            for (const Ijk& o : others) {
+                if (detail::setContains(*mv.from, at, o.i, o.j, o.k) || detail::setContains(*mv.to, to, o.i, o.j, o.k)) continue;
+                moved.set(o.i, o.j, o.k, o.k);
+                fresh.set(o.i, o.j, o.k, o.k);
+            }
+            detail::writeSet(moved, *mv.from, at, true);
+            detail::moveSet(moved, *mv.from, at, *mv.to, to, mode);
+            detail::writeSet(fresh, *mv.to, to, true);
+            for (int32_t i = -24; i < 24; ++i)
+                for (int32_t j = -24; j < 24; ++j)
+                    for (int32_t k = -24; k <= 44; ++k)
+                        ASSERT_EQ(moved.any(i, j, k, k), fresh.any(i, j, k, k))
+                            << "move " << m << " shared " << (mode == detail::WriteMode::Shared) << " at " << i << " " << j << " " << k;
+        }
+    }
+}
+
 TEST(OccupancyTest, AboveTheReadyTopIsOccupied)
 {
     Occupancy occ(0, 0, 4, 4, 0, 200);

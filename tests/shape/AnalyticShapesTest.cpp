@@ -398,11 +398,11 @@ TEST_P(AnalyticShapeCase, BoundingRadiusIsMaxSurfaceDistance)
 }
 
 /// worldHalfExtents() holds the turned body: no surface sample (20,000) and no inside
-/// point (of 2,500 random ones per rotation) lies beyond it along a world axis, for 20 random rotations
-/// and the two axis-aligned ones. For the cylinder family it is the exact box (the largest
-/// sample, which sits on a rim, reaches it to 1e-3 relative); for extrudates it is the box
-/// of the lobes' circumscribed cylinder, so only an upper bound, within the bounding
-/// sphere's box.
+/// point (of 2,500 random ones per rotation) lies beyond it along a world axis, for 20
+/// random rotations and two axis-aligned ones. For the cylinder family it is the exact
+/// box (the largest sample, which sits on a rim, reaches it to 1e-3 relative); for
+/// extrudates it is the box of the lobes' circumscribed cylinder, so only an upper bound,
+/// within the bounding sphere's box.
 TEST_P(AnalyticShapeCase, WorldHalfExtentsHoldTheTurnedBody)
 {
     const ShapeCase& sc = shapeCase(GetParam());
@@ -423,7 +423,9 @@ TEST_P(AnalyticShapeCase, WorldHalfExtentsHoldTheTurnedBody)
         for (int w = 0; w < 3; ++w) {
             EXPECT_LE(reached[w], e[w] * (1 + 1e-12) + 1e-12) << "rotation " << q << " axis " << w;
             EXPECT_LE(e[w], R * (1 + 1e-12)) << "rotation " << q << " axis " << w;
-            if (exact) EXPECT_GT(reached[w], e[w] * (1 - 1e-3)) << "rotation " << q << " axis " << w;
+            if (exact) {
+                EXPECT_GT(reached[w], e[w] * (1 - 1e-3)) << "rotation " << q << " axis " << w;
+            }
         }
         for (int n = 0; n < 2500; ++n) {
             const Vec3d p(u(rng), u(rng), u(rng));
