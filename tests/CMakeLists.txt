@@ -65,4 +65,8 @@ if(BASH_PROGRAM)
   add_test(NAME cluster_make_array
            COMMAND ${BASH_PROGRAM} ${PROJECT_SOURCE_DIR}/tests/cluster/test-make-array.sh $<TARGET_FILE:vdbpack_cli>)
   set_tests_properties(cluster_make_array PROPERTIES TIMEOUT 180 PROCESSORS 2)
+  # tools/bench/same-beds.sh: same binary twice, a binary that packs another bed, one that fails.
+  add_test(NAME bench_same_beds
+           COMMAND ${BASH_PROGRAM} ${PROJECT_SOURCE_DIR}/tests/bench/test-same-beds.sh $<TARGET_FILE:vdbpack_cli>)
+  set_tests_properties(bench_same_beds PROPERTIES TIMEOUT 300 PROCESSORS 2)
 endif()
