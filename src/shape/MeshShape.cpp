@@ -203,7 +203,6 @@ struct MeshShape::Impl {
     MeshProperties props;  // body frame
     Vec3d fileCentroid = Vec3d::Zero();
     Vec3d extent = Vec3d::Zero();
-    Vec3d boxCentre = Vec3d::Zero(), boxHalf = Vec3d::Zero();  // the vertices' box, body frame
     double radius = 0, radius2 = 0, minWidth = 0;
     std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses
     std::unique_ptr<detail::BodyCrossings> body;  // for contains() and insideRuns()
@@ -232,8 +231,6 @@ MeshShape::MeshShape(const std::string& path, double unitScale) : mImpl(std::mak
     m.radius2 = r2;
     const Bounds box = mesh.bounds();
     m.extent = box.max - box.min;
-    m.boxCentre = 0.5 * (box.max + box.min);
-    m.boxHalf = 0.5 * m.extent;
     double width = m.extent.minCoeff();
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m.props.covariance);
     for (int a = 0; a < 3; ++a) {
@@ -273,15 +270,6 @@ double MeshShape::volume() const { return mImpl->props.volume; }
 double MeshShape::surfaceArea() const { return mImpl->props.area; }
 double MeshShape::boundingRadius() const { return mImpl->radius; }
 double MeshShape::minWidth() const { return mImpl->minWidth; }
-
-Vec3d MeshShape::worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const
-{
-    // Every vertex, and so every triangle, lies in the body-frame box of the vertices;
-    // turned, that box lies within its centre's image plus |R| times its half-extents.
-    const Impl& m = *mImpl;
-    const Vec3d e = (worldFromBody * m.boxCentre).cwiseAbs() + worldFromBody.cwiseAbs() * m.boxHalf;
-    return e.cwiseMin(Vec3d::Constant(m.radius));
-}
 const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
 size_t MeshShape::triangleCount() const { return mImpl->mesh->triangles.size(); }

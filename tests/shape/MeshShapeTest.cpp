@@ -722,33 +722,6 @@ TEST(MeshData, ExampleMeshesLoad)
     EXPECT_NEAR(c.boundingRadius(), std::hypot(2.5, 2.5), 1e-5);
 }
 
-TEST(MeshShape, WorldHalfExtentsHoldTheTurnedMesh)
-{
-    // No inside point lies beyond the box along a world axis, at 20 random rotations, and
-    // the farthest of 20,000 random points reaches well into it (a turned box bounds a
-    // turned cylinder to within a factor 1 / sqrt 2); the box is within the bounding
-    // sphere's, and with no rotation it is the vertices' box about the COM (the cylinder
-    // mesh: 2.5 mm on every axis).
-    const MeshShape& c = exampleCylinder();
-    std::mt19937 rng(29);
-    const double R = c.boundingRadius();
-    std::uniform_real_distribution<double> u(-R, R);
-    const Vec3d e0 = c.worldHalfExtents(Eigen::Matrix3d::Identity());
-    for (int w = 0; w < 3; ++w) EXPECT_NEAR(e0[w], 2.5, 1e-6) << w;
-    for (int q = 0; q < 20; ++q) {
-        const Eigen::Matrix3d worldFromBody = randomRotation(rng).toRotationMatrix();
-        const Vec3d e = c.worldHalfExtents(worldFromBody);
-        EXPECT_TRUE((e.array() <= R).all()) << e.transpose();
-        Vec3d reached = Vec3d::Zero();
-        for (int n = 0; n < 20000; ++n) {
-            const Vec3d p(u(rng), u(rng), u(rng));
-            if (c.contains(p)) reached = reached.cwiseMax((worldFromBody * p).cwiseAbs());
-        }
-        EXPECT_TRUE((reached.array() <= e.array()).all()) << reached.transpose() << " beyond " << e.transpose();
-        EXPECT_TRUE((reached.array() > 0.6 * e.array()).all()) << reached.transpose() << " far inside " << e.transpose();
-    }
-}
-
 TEST(MeshData, TrilobeFiguresMatchTheOutline)
 {
     const double dl = 1.6, L = 6;

@@ -49,9 +49,6 @@ public:
     double surfaceArea() const override;
     /// @return the largest distance (mm) of a mesh vertex from the COM
     double boundingRadius() const override;
-    /// @return the world box of the vertices' box in the body frame, turned, clipped to
-    ///         the bounding sphere's
-    Vec3d worldHalfExtents(const Eigen::Matrix3d& worldFromBody) const override;
     /// @return the smallest of six widths (mm) of the vertex set: its extents along the
     ///         body x, y, z axes and along the three principal axes of inertia (an upper
     ///         bound on the true minimal width; min(d, h) for a cylinder mesh)
