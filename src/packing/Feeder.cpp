@@ -90,7 +90,9 @@ void Feeder::feed(int64_t step, const std::vector<PelletState>& pellets, int32_t
         mPendingKind = mPlan.kindOf(fed);
         StepRandom rng(params.seed, FEEDER_STREAM, uint64_t(fed));
         mPendingRotation = rng.rotation();
-        voxelizeInto(mPendingSolid, *mBed.population.kinds[size_t(mPendingKind)].shape, anchorPose(mPendingRotation, mH), mH);
+        const Shape& shape = *mBed.population.kinds[size_t(mPendingKind)].shape;
+        voxelizeInto(mPendingSolid, shape, anchorPose(mPendingRotation, mH), mH);
+        mPendingReach = sphereReach(shape, mH);
         mPending = true;
         mPendingSince = step;
     }
@@ -98,8 +100,7 @@ void Feeder::feed(int64_t step, const std::vector<PelletState>& pellets, int32_t
 
     // A random free position in the hopper orifice, drop height above the bed surface.
     const VoxelSet& s = mPendingSolid;
-    const Reach r = sphereReach(*mBed.population.kinds[size_t(mPendingKind)].shape, mH);
-    const double reach = (std::max(-r.lo, r.hi) + 1) * mH;
+    const double reach = (std::max(-mPendingReach.lo, mPendingReach.hi) + 1) * mH;
     const double radius = std::max(0.0, params.orificeRatio * mBed.container->innerRadius() - reach);
     const int32_t surface = surfaceK == INT32_MIN ? -1 : surfaceK;
     int32_t k = surface + 1 + int32_t(std::ceil(params.dropHeight * mD / mH)) - s.kMin();

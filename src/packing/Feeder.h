@@ -77,6 +77,7 @@ private:
     Quatd mPendingRotation;
     VoxelSet mPendingSolid;
     int mPendingKind = 0;
+    Reach mPendingReach;  // its bounding sphere's columns: the orifice keeps them inside
     int64_t mPendingSince = 0;
     bool mBlocked = false;
     int mTopUps = 0;

@@ -9,9 +9,10 @@
 #   --base   the binary to compare against (for example a copy of build/bin/vdbpack
 #            made before the change)
 #   --new    the binary under test (default: build/bin/vdbpack of this checkout)
-#   --set    quick:     small beds, about a minute for both binaries: the demo (seeds 1
-#                       and 2, 1 and 2 threads) and, made from it, beds of rings,
-#                       trilobes, quadrilobes and spheres (default);
+#   --set    quick:     small beds, about half a minute for both binaries: the demo
+#                       (seeds 1 and 2, 1 and 2 threads) and, made from it, beds of
+#                       rings, trilobes, quadrilobes, spheres and mesh cylinders
+#                       (data/meshes/cylinder-5x5.stl) (default);
 #            full:      quick, then HC1 (seeds 1-2, 1 and 2 threads), HC4 (seeds 1-2),
 #                       HC5 and TA1 at 0.5 mm voxels, about 10 minutes on 2 cores;
 #            reference: full, then the paper's reference run (135 rings at 0.2 mm,
