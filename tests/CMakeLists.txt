@@ -23,6 +23,7 @@ add_executable(vdbpack_tests
   packing/PackerTest.cpp
   packing/PhysicsTest.cpp
   packing/OccupancyTest.cpp
+  packing/TurnTest.cpp
   packing/MotionModelTest.cpp
   packing/SupportTest.cpp
   packing/RandomTest.cpp

@@ -43,9 +43,7 @@ void CgpModel::turn(TurnContext& ctx) const
     // 1. Gravity trial: a fall of up to one step. Any fall is the turn's whole translation
     //    (free fall, or sliding down what was just uncovered).
     const int n = ctx.stepVoxels();
-    int fell = 0;
-    while (fell < n && ctx.tryMove(2, -1)) ++fell;
-    if (fell > 0) return;
+    if (ctx.moveAlongZ(-1, n) > 0) return;
 
     // 2. A tap: the gentle tapping of the experiments, as a vibration of the pellet.
     StepRandom& rng = ctx.random();

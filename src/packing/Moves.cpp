@@ -80,12 +80,7 @@ void vibrationTap(TurnContext& ctx)
     const double av = params.cgp.tapAmplitude / ctx.voxelSize();
     const int a = int(std::floor(av)) + (rng.uniform() < av - std::floor(av) ? 1 : 0);
     // Lift.
-    int up = 0;
-    for (int s = 0; s < a; ++s) {
-        if (!rng.chance(params.reboundProbability)) continue;
-        if (!ctx.tryMove(2, 1)) break;
-        ++up;
-    }
+    const int up = ctx.moveAlongZ(+1, a, [&] { return rng.chance(params.reboundProbability); });
     // Shift along the lattice line nearest to a random horizontal direction.
     const double phi = 2 * M_PI * rng.uniform(), dist = rng.uniform() * av;
     const int tx = int(std::lround(dist * std::cos(phi))), ty = int(std::lround(dist * std::sin(phi)));
@@ -99,8 +94,7 @@ void vibrationTap(TurnContext& ctx)
     }
     // Turn in the air, then fall.
     if (rng.chance(params.cgp.tapRotationProbability)) randomRotation(ctx);
-    for (int s = 0, n = up + steps + ctx.stepVoxels(); s < n; ++s)
-        if (!ctx.tryMove(2, -1)) break;
+    ctx.moveAlongZ(-1, up + steps + ctx.stepVoxels());
 }
 
 double capAngle(const TurnContext& ctx, double pivotDistance)

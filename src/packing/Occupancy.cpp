@@ -36,7 +36,7 @@ void Occupancy::writeSlow(int32_t i, int32_t j, int32_t z0, int32_t z1, bool val
     }
 }
 
-void Occupancy::writeShared(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
+void Occupancy::writeAllocatedSlow(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
 {
     if (!inColumns(i, j)) return;
     z0 = std::max(z0, mK0);
@@ -44,15 +44,17 @@ void Occupancy::writeShared(int32_t i, int32_t j, int32_t z0, int32_t z1, bool v
     if (z0 > z1) return;
     const size_t col = columnIndex(i, j);
     const int32_t a = z0 - mK0, b = z1 - mK0;
+    // Every chunk first, so that a range reaching above them writes nothing.
+    for (int32_t c = a >> 6; c <= (b >> 6); ++c)
+        if (!mChunks[size_t(c)])
+            throw Error("occupancy: write at voxel height " + std::to_string(mK0 + (c << 6)) +
+                        " above the allocated chunks");
     for (int32_t c = a >> 6; c <= (b >> 6); ++c) {
         uint64_t* w = mChunks[size_t(c)].get();
-        if (!w)
-            throw Error("occupancy: shared write at voxel height " + std::to_string(mK0 + (c << 6)) +
-                        " above the allocated chunks");
         const int lo = (c == (a >> 6)) ? (a & 63) : 0;
         const int hi = (c == (b >> 6)) ? (b & 63) : 63;
-        if (value) __atomic_fetch_or(&w[col], bitRange(lo, hi), __ATOMIC_RELAXED);
-        else __atomic_fetch_and(&w[col], ~bitRange(lo, hi), __ATOMIC_RELAXED);
+        if (value) w[col] |= bitRange(lo, hi);
+        else w[col] &= ~bitRange(lo, hi);
     }
 }
 

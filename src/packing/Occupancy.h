@@ -68,40 +68,70 @@ public:
     template <typename F>
     bool forEachSet(int32_t i, int32_t j, int32_t z0, int32_t z1, F&& f) const;
 
-    void set(int32_t i, int32_t j, int32_t z0, int32_t z1) { write(i, j, z0, z1, true); }
-    void clear(int32_t i, int32_t j, int32_t z0, int32_t z1) { write(i, j, z0, z1, false); }
-    /// write() for a range inside the domain and inside one allocated word: the common
-    /// case of a unit move, kept inline.
-    void write(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
+    /// forEachSet() in decreasing k when @a down, else increasing, that does not note reads
+    /// above the ready top: for a probe that reads ahead of the trials it stands for, and
+    /// notes (with any()) only the read its trials would have made.
+    template <typename F>
+    bool scanSet(int32_t i, int32_t j, int32_t z0, int32_t z1, bool down, F&& f) const;
+
+    /// The bits of voxels [z0, z1] of column (i, j) when they lie in one allocated word
+    /// below the ready top (bit n of @a bits is voxel @a base + n): the common case of
+    /// scanSet(), answered with one read. @return false when it is not that case
+    bool wordOf(int32_t i, int32_t j, int32_t z0, int32_t z1, uint64_t& bits, int32_t& base) const
     {
-        if (inColumns(i, j) && z0 >= mK0 && z1 <= mK1 && z0 <= z1) {
-            const int32_t a = z0 - mK0, b = z1 - mK0;
-            uint64_t* w = (a >> 6) == (b >> 6) ? mChunks[size_t(a >> 6)].get() : nullptr;
-            if (w) {
-                const uint64_t m = bitRange(a & 63, b & 63);
-                uint64_t& word = w[columnIndex(i, j)];
-                word = value ? (word | m) : (word & ~m);
-                return;
-            }
-        }
-        writeSlow(i, j, z0, z1, value);
+        if (!inColumns(i, j) || z0 < mK0 || z1 > mReadyK1 || z0 > z1) return false;
+        const int32_t a = z0 - mK0, b = z1 - mK0;
+        if ((a >> 6) != (b >> 6)) return false;
+        const uint64_t* w = mChunks[size_t(a >> 6)].get();
+        if (!w) return false;
+        bits = w[columnIndex(i, j)] & bitRange(a & 63, b & 63);
+        base = mK0 + ((a >> 6) << 6);
+        return true;
     }
 
-    /// write() that may run at the same time as other writeShared() calls, provided no
-    /// two of them touch the same voxel: each 64-voxel word is updated atomically. Every
-    /// chunk the range touches must be allocated (allocateThrough()); outside the domain
-    /// nothing is written, as with write().
-    /// @throws Error when a chunk is not allocated
-    void writeShared(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value);
+    void set(int32_t i, int32_t j, int32_t z0, int32_t z1) { write(i, j, z0, z1, true); }
+    void clear(int32_t i, int32_t j, int32_t z0, int32_t z1) { write(i, j, z0, z1, false); }
+    /// Set (@a value true) or clear voxels [z0, z1] of column (i, j), allocating chunks as
+    /// needed. The common case of a unit move, one allocated word, is inline.
+    void write(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
+    {
+        if (!writeInOneWord(i, j, z0, z1, value)) writeSlow(i, j, z0, z1, value);
+    }
 
-    /// Allocate the chunks holding voxels up to @a k (so that writeShared() can write there).
+    /// write() that allocates nothing, so that calls for different columns may run at the
+    /// same time (a column's words are written by the thread that owns the column; the
+    /// commits split the columns into stripes, packing/Commit.cpp). Every chunk the range
+    /// touches must be allocated (allocateThrough()); outside the domain nothing is
+    /// written, as with write().
+    /// @throws Error when a chunk is not allocated
+    void writeAllocated(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
+    {
+        if (!writeInOneWord(i, j, z0, z1, value)) writeAllocatedSlow(i, j, z0, z1, value);
+    }
+
+    /// Allocate the chunks holding voxels up to @a k (so that writeAllocated() can write there).
     void allocateThrough(int32_t k);
 
     /// @return bytes allocated for chunks
     size_t memoryBytes() const;
 
 private:
+    /// The common case of both writes: a range inside the domain and inside one allocated
+    /// word. @return false when it is not that case (nothing written)
+    bool writeInOneWord(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value)
+    {
+        if (!inColumns(i, j) || z0 < mK0 || z1 > mK1 || z0 > z1) return false;
+        const int32_t a = z0 - mK0, b = z1 - mK0;
+        if ((a >> 6) != (b >> 6)) return false;
+        uint64_t* w = mChunks[size_t(a >> 6)].get();
+        if (!w) return false;
+        const uint64_t m = bitRange(a & 63, b & 63);
+        uint64_t& word = w[columnIndex(i, j)];
+        word = value ? (word | m) : (word & ~m);
+        return true;
+    }
     void writeSlow(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value);
+    void writeAllocatedSlow(int32_t i, int32_t j, int32_t z0, int32_t z1, bool value);
     const uint64_t* chunk(int32_t c) const
     {
         return c >= 0 && c < int32_t(mChunks.size()) ? mChunks[size_t(c)].get() : nullptr;
@@ -170,6 +200,44 @@ bool Occupancy::forEachSet(int32_t i, int32_t j, int32_t z0, int32_t z1, F&& f) 
     for (int32_t k = std::max(z0, mReadyK1 + 1); k <= z1; ++k)
         if (!f(k)) return false;
     return true;
+}
+
+template <typename F>
+bool Occupancy::scanSet(int32_t i, int32_t j, int32_t z0, int32_t z1, bool down, F&& f) const
+{
+    // Voxels [lo, hi] that all count as occupied, in the scan's order.
+    auto all = [&](int32_t lo, int32_t hi) {
+        if (down) {
+            for (int32_t k = hi; k >= lo; --k)
+                if (!f(k)) return false;
+        } else {
+            for (int32_t k = lo; k <= hi; ++k)
+                if (!f(k)) return false;
+        }
+        return true;
+    };
+    if (z0 > z1) return true;
+    if (!inColumns(i, j)) return all(z0, z1);
+    const size_t col = columnIndex(i, j);
+    const int32_t a = std::max(z0, mK0) - mK0, b = std::min(z1, mReadyK1) - mK0;
+    auto bits = [&]() {
+        if (a > b) return true;
+        for (int32_t n = 0, c0 = a >> 6, c1 = b >> 6; n <= c1 - c0; ++n) {
+            const int32_t c = down ? c1 - n : c0 + n;
+            const uint64_t* w = chunk(c);
+            if (!w) continue;
+            uint64_t word = w[col] & bitRange(c == c0 ? (a & 63) : 0, c == c1 ? (b & 63) : 63);
+            while (word) {
+                const int bit = down ? 63 - __builtin_clzll(word) : __builtin_ctzll(word);
+                if (!f(mK0 + (c << 6) + bit)) return false;
+                word &= ~(uint64_t(1) << bit);
+            }
+        }
+        return true;
+    };
+    const int32_t belowHi = std::min(z1, mK0 - 1), aboveLo = std::max(z0, mReadyK1 + 1);
+    if (down) return all(aboveLo, z1) && bits() && all(z0, belowHi);
+    return all(z0, belowHi) && bits() && all(aboveLo, z1);
 }
 
 } // namespace vdbpack::detail

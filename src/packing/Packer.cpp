@@ -162,11 +162,7 @@ void Engine::playTurns(int64_t step)
         detail::EngineTurn turn(mOcc, st, p, rng, mParams, mH, stepVoxels);
         if (st.status == PelletStatus::Falling) {
             // Free fall: straight down one step until the first contact.
-            for (int n = 0; n < stepVoxels; ++n)
-                if (!turn.tryMove(2, -1, nullptr)) {
-                    p.touched = true;
-                    break;
-                }
+            if (turn.moveAlongZ(-1, stepVoxels, {}) < stepVoxels) p.touched = true;
             return;
         }
         mModel->turn(turn);

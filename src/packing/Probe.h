@@ -6,6 +6,9 @@
 
 #include <vdbpack/grid/VoxelSet.h>
 
+#include <algorithm>
+#include <cstdint>
+
 namespace vdbpack::detail {
 
 inline Ijk offsetIjk(const Ijk& a, int axis, int sign)
@@ -39,6 +42,20 @@ inline bool setContains(const VoxelSet& s, const Ijk& at, int32_t i, int32_t j, 
     return false;
 }
 
+/// @return the voxels of column (i, j) of @a s placed at @a at that lie in the 64 voxels
+///         from @a base, as the bits of one occupancy word (bit n: voxel base + n)
+inline uint64_t setBitsInWord(const VoxelSet& s, const Ijk& at, int32_t i, int32_t j, int32_t base)
+{
+    const Span *b, *e;
+    columnRuns(s, at, i, j, b, e);
+    uint64_t bits = 0;
+    for (; b != e; ++b) {
+        const int32_t lo = std::max(b->z0 + at.k - base, 0), hi = std::min(b->z1 + at.k - base, 63);
+        if (lo <= hi) bits |= bitRange(lo, hi);
+    }
+    return bits;
+}
+
 /// Call f(z0, z1) for every maximal piece of the runs [ra, raEnd) (shifted by ak) that
 /// is not covered by the runs [rb, rbEnd) (shifted by bk). Both lists are sorted.
 /// f returns false to stop. @return false when f stopped it
@@ -68,6 +85,15 @@ bool probeColumn(const Occupancy& occ, int32_t wi, int32_t wj, const Span* ra, c
                  const Span* rb, const Span* rbEnd, int32_t bk, const VoxelSet* self, const Ijk& s, F&& f)
 {
     return forEachRunDifference(ra, raEnd, ak, rb, rbEnd, bk, [&](int32_t p0, int32_t p1) {
+        uint64_t bits;
+        int32_t base;
+        if (occ.wordOf(wi, wj, p0, p1, bits, base)) {
+            // The common case, one word: the own voxels masked out at once.
+            if (bits && self) bits &= ~setBitsInWord(*self, s, wi, wj, base);
+            for (; bits; bits &= bits - 1)
+                if (!f(wi, wj, base + __builtin_ctzll(bits))) return false;
+            return true;
+        }
         if (!occ.any(wi, wj, p0, p1)) return true;
         return occ.forEachSet(wi, wj, p0, p1, [&](int32_t k) {
             if (self && setContains(*self, s, wi, wj, k)) return true;
@@ -126,18 +152,23 @@ bool probeVerticalMove(const Occupancy& occ, const VoxelSet& A, const Ijk& a, in
     return true;
 }
 
-/// How moveSet() writes: alone, or at the same time as other moves of disjoint voxels.
-enum class WriteMode { Exclusive, Shared };
+/// How moveSet() writes: alone (chunks allocated as needed), or at the same time as other
+/// moveSet() calls that write other columns (Occupancy::writeAllocated(): every chunk
+/// written must be allocated).
+enum class WriteMode { Exclusive, OwnColumns };
 
 /// Move a body in the occupancy from (A placed at a) to (B placed at b), writing only
-/// the voxels that change. WriteMode::Shared updates each word atomically, for moves run
-/// in parallel that clear and set disjoint voxels (Occupancy::writeShared()).
+/// the voxels that change, in the columns i = @a iLo .. @a iHi (world indices) only.
+/// With WriteMode::OwnColumns calls for disjoint ranges of i may run in parallel.
 inline void moveSet(Occupancy& occ, const VoxelSet& A, const Ijk& a, const VoxelSet& B, const Ijk& b,
-                    WriteMode mode = WriteMode::Exclusive)
+                    WriteMode mode = WriteMode::Exclusive, int32_t iLo = INT32_MIN, int32_t iHi = INT32_MAX)
 {
-    auto update = [&occ, mode](const VoxelSet& X, const Ijk& x, const VoxelSet& Y, const Ijk& y, bool value) {
-        for (int32_t ca = 0; ca < X.ni(); ++ca) {
-            const int32_t wi = X.i0() + ca + x.i;
+    auto update = [&occ, mode, iLo, iHi](const VoxelSet& X, const Ijk& x, const VoxelSet& Y, const Ijk& y, bool value) {
+        const int32_t first = X.i0() + x.i;
+        const int64_t c0 = std::max<int64_t>(0, int64_t(iLo) - first);
+        const int64_t c1 = std::min<int64_t>(X.ni(), int64_t(iHi) - first + 1);
+        for (int32_t ca = int32_t(c0); ca < c1; ++ca) {
+            const int32_t wi = first + ca;
             for (int32_t cb = 0; cb < X.nj(); ++cb) {
                 const Span* rx = X.columnBegin(ca, cb);
                 const Span* rxEnd = X.columnEnd(ca, cb);
@@ -146,7 +177,7 @@ inline void moveSet(Occupancy& occ, const VoxelSet& A, const Ijk& a, const Voxel
                 const Span *ry, *ryEnd;
                 columnRuns(Y, y, wi, wj, ry, ryEnd);
                 forEachRunDifference(rx, rxEnd, x.k, ry, ryEnd, y.k, [&](int32_t z0, int32_t z1) {
-                    if (mode == WriteMode::Shared) occ.writeShared(wi, wj, z0, z1, value);
+                    if (mode == WriteMode::OwnColumns) occ.writeAllocated(wi, wj, z0, z1, value);
                     else occ.write(wi, wj, z0, z1, value);
                     return true;
                 });

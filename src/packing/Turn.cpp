@@ -4,8 +4,10 @@
 
 #include "packing/Probe.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdlib>
 
 namespace vdbpack::detail {
 
@@ -52,6 +54,99 @@ bool EngineTurn::tryMove(int axis, int sign, std::vector<Contact>* contacts)
     if (!blocked) mP.anchor = to;
     else noteBlocker(first);
     return !blocked;
+}
+
+int EngineTurn::moveAlongZ(int sign, int n, const std::function<bool()>& attempt)
+{
+    // A single move is tryMove()'s own probe, which stops at the first blocked column.
+    if (n <= 1) return TurnContext::moveAlongZ(sign, n, attempt);
+    // One pass over the columns in probeVerticalMove()'s order. The trial t moves (along
+    // z, one voxel at a time) the pellet t voxels from where it is, so the voxel it probes
+    // beyond a run (below it for sign -1) is the t-th beyond the run's end, and the first
+    // trial that is blocked is the nearest such voxel, over all runs, that blocks: occupied
+    // (or outside the grid) and not the pellet's own start voxel. Ties go to the first run
+    // in the probe's order, the voxel its probe would report. Only voxels nearer than the
+    // best so far are read, so a blocked first trial costs what its single probe costs.
+    const VoxelSet& cur = current();
+    // The pellet's own start voxels are skipped at every distance: after the first move the
+    // trials skip them (selfOrNull()), and the first trial's voxels cannot be among them
+    // when the pellet is still at its start (they lie outside its set).
+    const VoxelSet* self = &mSt.solid;
+    const Ijk from = mP.anchor;
+    int blocked = n + 1; // the first blocked trial (n + 1: none of the n)
+    // A remembered blocker that a trial's pose reaches answers that trial without its
+    // probe (tryMove()), so the pass needs to look only nearer than the first such trial.
+    // Read quietly: tryMove() reads a remembered blocker only in the trials it plays.
+    for (int m = 0; m < mP.blockerCount; ++m) {
+        const Ijk& b = mP.blockers[size_t(m)];
+        // The first trial t whose pose holds b: b.k - from.k - sign t in a run [z0, z1].
+        int first = blocked;
+        const Span *r, *rEnd;
+        columnRuns(cur, Ijk{from.i, from.j, 0}, b.i, b.j, r, rEnd);
+        for (const int32_t rel = b.k - from.k; r != rEnd; ++r) {
+            const int32_t t0 = sign < 0 ? r->z0 - rel : rel - r->z1, t1 = sign < 0 ? r->z1 - rel : rel - r->z0;
+            const int32_t t = std::max(t0, 1);
+            if (t <= t1) first = std::min(first, t);
+        }
+        if (first >= blocked) continue;
+        const bool occupied = !mOcc.scanSet(b.i, b.j, b.k, b.k, false, [](int32_t) { return false; });
+        if (occupied && !setContains(mSt.solid, mSt.anchor, b.i, b.j, b.k)) blocked = first;
+    }
+    Ijk stop{};
+    [[maybe_unused]] bool probed = false; // stop holds the nearest blocking voxel the pass found
+    for (int32_t ca = 0; ca < cur.ni() && blocked > 1; ++ca) {
+        const int32_t wi = cur.i0() + ca + from.i;
+        for (int32_t cb = 0; cb < cur.nj() && blocked > 1; ++cb) {
+            const Span* r = cur.columnBegin(ca, cb);
+            const Span* rEnd = cur.columnEnd(ca, cb);
+            const int32_t wj = cur.j0() + cb + from.j;
+            for (const Span* r0 = r; r != rEnd && blocked > 1; ++r) {
+                if (sign < 0 ? (r != r0 && (r - 1)->z1 == r->z0 - 1) : (r + 1 != rEnd && (r + 1)->z0 == r->z1 + 1))
+                    continue; // touching runs: the voxel is the set's own
+                const int32_t k1 = (sign < 0 ? r->z0 - 1 : r->z1 + 1) + from.k; // probed by trial 1
+                const int32_t kFar = k1 + sign * (blocked - 2);                 // by the last trial that can still come first
+                const int32_t lo = std::min(k1, kFar), hi = std::max(k1, kFar);
+                auto record = [&](int32_t k) {
+                    blocked = std::abs(k - k1) + 1;
+                    stop = Ijk{wi, wj, k};
+                    probed = true;
+                };
+                uint64_t bits;
+                int32_t base;
+                if (mOcc.wordOf(wi, wj, lo, hi, bits, base)) {
+                    // The common case, one word: the own voxels masked out at once.
+                    if (bits) bits &= ~setBitsInWord(*self, mSt.anchor, wi, wj, base);
+                    if (bits) record(base + (sign < 0 ? 63 - __builtin_clzll(bits) : __builtin_ctzll(bits))); // the nearest
+                    continue;
+                }
+                mOcc.scanSet(wi, wj, lo, hi, sign < 0, [&](int32_t k) {
+                    if (setContains(*self, mSt.anchor, wi, wj, k)) return true;
+                    record(k);
+                    return false;
+                });
+            }
+        }
+    }
+    int moved = 0;
+    for (int s = 0; s < n; ++s) {
+        if (attempt && !attempt()) continue;
+        if (moved + 1 == blocked) {
+            // The blocked trial, as tryMove() plays it: a remembered blocker answers first;
+            // else the probe reads the blocking voxel (noting a read above the ready top)
+            // and remembers it.
+            const Ijk to{from.i, from.j, from.k + sign * blocked};
+            if (!knownBlocker([&](const Ijk& b) { return setContains(cur, to, b.i, b.j, b.k); })) {
+                assert(probed && "a trial blocked by a remembered blocker found none");
+                [[maybe_unused]] const bool occupied = mOcc.any(stop.i, stop.j, stop.k, stop.k);
+                assert(occupied);
+                noteBlocker(stop);
+            }
+            break;
+        }
+        ++moved;
+    }
+    mP.anchor.k += sign * moved;
+    return moved;
 }
 
 bool EngineTurn::tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, int maxRise, Vec3d* blocker)

@@ -28,6 +28,7 @@ public:
     double boundingRadiusVoxels() const override { return mSt.shape->boundingRadius() / mH; }
 
     bool tryMove(int axis, int sign, std::vector<Contact>* contacts) override;
+    int moveAlongZ(int sign, int n, const std::function<bool()>& attempt) override;
     bool tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, int maxRise, Vec3d* blocker) override;
     void contactsBelow(std::vector<Contact>& out) override;
 

@@ -10,9 +10,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <tuple>
+#include <vector>
 
 using namespace vdbpack;
 using vdbpack::detail::Occupancy;
@@ -92,6 +94,34 @@ TEST(OccupancyTest, ProbeDifferenceMatchesBruteForce)
         EXPECT_EQ(got, expected) << "axis " << axis;
         EXPECT_FALSE(expected.empty());
     }
+    // With the pellet's own start voxels (the ring at s, written into the grid) skipped:
+    // the trial (ring at a) minus (ring at b) crosses them, and reports, in probe order,
+    // every other occupied voxel of the difference. Probe order: columns i, then j, then z.
+    const Ijk s{1, -2, -3};
+    detail::writeSet(occ, ring, s, true);
+    for (int axis = 0; axis < 3; ++axis) {
+        const Ijk b{1, -2, 0};
+        const Ijk a = detail::offsetIjk(b, axis, -1);
+        std::vector<std::tuple<int, int, int>> expected, got;
+        for (int i = -20; i < 20; ++i)
+            for (int j = -20; j < 20; ++j)
+                for (int k = -20; k <= 40; ++k)
+                    if (ring.contains(i - a.i, j - a.j, k - a.k) && !ring.contains(i - b.i, j - b.j, k - b.k) &&
+                        !ring.contains(i - s.i, j - s.j, k - s.k) && obstacles.count({i, j, k}))
+                        expected.push_back({i, j, k});
+        int own = 0;
+        for (int i = -20; i < 20; ++i)
+            for (int j = -20; j < 20; ++j)
+                for (int k = -20; k <= 40; ++k)
+                    own += ring.contains(i - a.i, j - a.j, k - a.k) && !ring.contains(i - b.i, j - b.j, k - b.k) &&
+                           ring.contains(i - s.i, j - s.j, k - s.k);
+        detail::probeDifference(occ, ring, a, &ring, b, &ring, s, [&](int32_t i, int32_t j, int32_t k) {
+            got.push_back({i, j, k});
+            return true;
+        });
+        EXPECT_EQ(got, expected) << "axis " << axis << " with the own voxels";
+        EXPECT_GT(own, 10) << "axis " << axis; // the trial crosses the own voxels
+    }
 }
 
 TEST(OccupancyTest, ProbeVerticalMoveVisitsWhatProbeDifferenceVisits)
@@ -140,7 +170,7 @@ TEST(OccupancyTest, MoveSetLeavesTheSetAtItsNewPlace)
     // A body moved in a grid that holds other voxels ends as the body written afresh at
     // its new place, the others untouched: one voxel up and down (touching runs too),
     // sideways, diagonally, further along z, and turned (another set), in both write
-    // modes.
+    // modes (the second in stripes of columns, as the parallel commits write).
     const double h = 0.5;
     Pose rel;
     rel.com = Vec3d(0.25, 0.25, 0.25);
@@ -170,7 +200,7 @@ TEST(OccupancyTest, MoveSetLeavesTheSetAtItsNewPlace)
     for (int n = 0; n < 2000; ++n) others.push_back({int(rng() % 40) - 20, int(rng() % 40) - 20, int(rng() % 60) - 20});
     const Ijk at{1, -2, 0};
     for (size_t m = 0; m < moves.size(); ++m) {
-        for (const auto mode : {detail::WriteMode::Exclusive, detail::WriteMode::Shared}) {
+        for (const auto mode : {detail::WriteMode::Exclusive, detail::WriteMode::OwnColumns}) {
             const Move& mv = moves[m];
             const Ijk to{at.i + mv.by.i, at.j + mv.by.j, at.k + mv.by.k};
             Occupancy moved(-24, -24, 48, 48, -24, 44), fresh(-24, -24, 48, 48, -24, 44);
@@ -182,13 +212,19 @@ TEST(OccupancyTest, MoveSetLeavesTheSetAtItsNewPlace)
                 fresh.set(o.i, o.j, o.k, o.k);
             }
             detail::writeSet(moved, *mv.from, at, true);
-            detail::moveSet(moved, *mv.from, at, *mv.to, to, mode);
+            if (mode == detail::WriteMode::Exclusive) {
+                detail::moveSet(moved, *mv.from, at, *mv.to, to, mode);
+            } else {
+                // As the parallel commits write it: in stripes of whole columns along i
+                // (here 3 wide, the last stripe first), each stripe alone.
+                for (int32_t lo = 21; lo >= -24; lo -= 3) detail::moveSet(moved, *mv.from, at, *mv.to, to, mode, lo, lo + 2);
+            }
             detail::writeSet(fresh, *mv.to, to, true);
             for (int32_t i = -24; i < 24; ++i)
                 for (int32_t j = -24; j < 24; ++j)
                     for (int32_t k = -24; k <= 44; ++k)
                         ASSERT_EQ(moved.any(i, j, k, k), fresh.any(i, j, k, k))
-                            << "move " << m << " shared " << (mode == detail::WriteMode::Shared) << " at " << i << " " << j << " " << k;
+                            << "move " << m << " in stripes " << (mode == detail::WriteMode::OwnColumns) << " at " << i << " " << j << " " << k;
         }
     }
 }
@@ -211,30 +247,81 @@ TEST(OccupancyTest, AboveTheReadyTopIsOccupied)
     EXPECT_FALSE(occ.any(1, 1, 0, 200));
 }
 
-TEST(OccupancyTest, SharedWritesFromManyThreadsEndAsSerialWrites)
+TEST(OccupancyTest, WritesOfOwnColumnsFromManyThreadsEndAsSerialWrites)
 {
-    // Every voxel of a few columns belongs to one task of many; the tasks set and clear
-    // their own voxels at the same time, in the same 64-voxel words.
-    Occupancy serial(0, 0, 2, 2, 0, 191), shared(0, 0, 2, 2, 0, 191);
-    shared.allocateThrough(191);
-    constexpr int TASKS = 64;
-    auto play = [](Occupancy& occ, int task, bool concurrent) {
-        for (int round = 0; round < 50; ++round)
-            for (int k = task; k < 192; k += TASKS)
-                for (int c = 0; c < 4; ++c) {
-                    const bool value = ((k * 7 + c * 3 + round) % 5) < 3;
-                    if (concurrent) occ.writeShared(c / 2, c % 2, k, k, value);
-                    else occ.write(c / 2, c % 2, k, k, value);
-                }
+    // Each task owns one column and sets and clears ranges of it (within a word and across
+    // words) while the others write theirs: the columns' words lie side by side in memory.
+    constexpr int COLUMNS = 64;
+    Occupancy serial(0, 0, 8, 8, 0, 191), owned(0, 0, 8, 8, 0, 191);
+    owned.allocateThrough(191);
+    auto play = [](Occupancy& occ, int c, bool parallel) {
+        for (int round = 0; round < 200; ++round) {
+            const int z0 = (c * 37 + round * 11) % 192, len = (c + round) % 90;
+            const int z1 = std::min(191, z0 + len);
+            const bool value = ((c * 7 + round * 3) % 5) < 3;
+            if (parallel) occ.writeAllocated(c / 8, c % 8, z0, z1, value);
+            else occ.write(c / 8, c % 8, z0, z1, value);
+        }
     };
-    for (int t = 0; t < TASKS; ++t) play(serial, t, false);
-    tbb::parallel_for(0, TASKS, [&](int t) { play(shared, t, true); });
-    for (int c = 0; c < 4; ++c)
-        for (int k = 0; k < 192; ++k) EXPECT_EQ(shared.any(c / 2, c % 2, k, k), serial.any(c / 2, c % 2, k, k)) << c << " " << k;
-    EXPECT_GT(serial.memoryBytes(), 0u);
+    for (int c = 0; c < COLUMNS; ++c) play(serial, c, false);
+    tbb::parallel_for(0, COLUMNS, [&](int c) { play(owned, c, true); });
+    int set = 0;
+    for (int c = 0; c < COLUMNS; ++c)
+        for (int k = 0; k < 192; ++k) {
+            EXPECT_EQ(owned.any(c / 8, c % 8, k, k), serial.any(c / 8, c % 8, k, k)) << c << " " << k;
+            set += serial.any(c / 8, c % 8, k, k);
+        }
+    EXPECT_GT(set, 1000); // the patterns leave much set, and much clear
+    EXPECT_LT(set, COLUMNS * 192 - 1000);
 
     Occupancy unallocated(0, 0, 2, 2, 0, 191);
     unallocated.allocateThrough(63);
-    EXPECT_NO_THROW(unallocated.writeShared(0, 0, 10, 20, true));
-    EXPECT_THROW(unallocated.writeShared(0, 0, 60, 70, true), Error);
+    EXPECT_NO_THROW(unallocated.writeAllocated(0, 0, 10, 20, true));
+    EXPECT_THROW(unallocated.writeAllocated(0, 0, 60, 70, true), Error);
+    EXPECT_NO_THROW(unallocated.writeAllocated(5, 0, 10, 20, true)); // outside the domain: nothing written
+    EXPECT_FALSE(unallocated.any(0, 0, 21, 63)); // the range that threw wrote nothing
+}
+
+TEST(OccupancyTest, ScanSetVisitsWhatAnyCountsInEitherOrderWithoutNoting)
+{
+    // scanSet() visits exactly the voxels that any() counts as occupied (set bits, below
+    // the domain, above the ready top, outside the columns), nearest first in the order
+    // asked, and never notes a read above the ready top; wordOf() answers one word.
+    Occupancy occ(0, 0, 3, 3, -5, 200);
+    std::mt19937 rng(9);
+    for (int n = 0; n < 400; ++n) occ.set(int(rng() % 3), int(rng() % 3), int(rng() % 180) - 5, int(rng() % 180) - 5);
+    occ.setReadyTop(150);
+    for (int n = 0; n < 3000; ++n) {
+        const int i = int(rng() % 5) - 1, j = int(rng() % 3); // i = -1 and 3 lie outside the columns
+        const int z0 = int(rng() % 230) - 15, z1 = z0 + int(rng() % 140);
+        std::vector<int> expect;
+        occ.clearReadAboveReady();
+        for (int k = z0; k <= z1; ++k)
+            if (occ.any(i, j, k, k)) expect.push_back(k);
+        for (const bool down : {false, true}) {
+            occ.clearReadAboveReady();
+            std::vector<int> got;
+            occ.scanSet(i, j, z0, z1, down, [&](int32_t k) {
+                got.push_back(k);
+                return true;
+            });
+            if (down) std::reverse(got.begin(), got.end());
+            ASSERT_EQ(got, expect) << i << " " << j << " " << z0 << " " << z1 << " down " << down;
+            EXPECT_FALSE(occ.readAboveReady());
+        }
+        uint64_t bits = 0;
+        int32_t base = 0;
+        if (occ.wordOf(i, j, z0, std::min(z1, z0 + 20), bits, base)) {
+            std::vector<int> word;
+            for (; bits; bits &= bits - 1) word.push_back(base + __builtin_ctzll(bits));
+            std::vector<int> part;
+            for (int k : expect)
+                if (k <= z0 + 20) part.push_back(k);
+            ASSERT_EQ(word, part) << i << " " << j << " " << z0;
+        }
+    }
+    // A scan stopped by f stops.
+    int calls = 0;
+    EXPECT_FALSE(occ.scanSet(-1, 0, 0, 10, true, [&](int32_t) { return ++calls < 3; }));
+    EXPECT_EQ(calls, 3);
 }

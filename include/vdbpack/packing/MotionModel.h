@@ -10,6 +10,7 @@
 #include <vdbpack/packing/Random.h>
 
 #include <climits>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +49,24 @@ public:
     ///                  collision point, with the normal of the face the move pushed against
     /// @return true when the move was carried out
     virtual bool tryMove(int axis, int sign, std::vector<Contact>* contacts = nullptr) = 0;
+
+    /// Up to @a n unit moves along z in direction @a sign, one after another, stopping at
+    /// the first blocked one: tryMove(2, sign) at each of the n places of the sequence
+    /// where @a attempt (when given; it is called once per place, in order, until the first
+    /// blocked move) returns true, the others skipped (a tap's lift, whose upward moves
+    /// each happen with p_r). The engine finds how far the pellet can go in one pass over
+    /// its columns, with the same outcome.
+    /// @return the moves made
+    virtual int moveAlongZ(int sign, int n, const std::function<bool()>& attempt = {})
+    {
+        int moved = 0;
+        for (int s = 0; s < n; ++s) {
+            if (attempt && !attempt()) continue;
+            if (!tryMove(2, sign)) break;
+            ++moved;
+        }
+        return moved;
+    }
 
     /// Try a rotation by @a angle (radians) about the world-space unit @a axis through the
     /// point @a pivot (offset from the COM, voxels; zero: about the COM). The new COM is
