@@ -13,7 +13,8 @@
 /// and so does everything above the ready top (readyTop()): the engine writes the
 /// container into the grid only up to a height no pellet can reach in the next step and
 /// raises it as the bed grows, so the empty part of a tall column costs nothing.
-/// Reads are thread-safe; writes must not run concurrently with anything.
+/// Reads are thread-safe. Writes must not run concurrently with anything, except
+/// writeAllocated() calls for different columns (the commits' stripes).
 #pragma once
 
 #include <vdbpack/Types.h>

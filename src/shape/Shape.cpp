@@ -60,7 +60,7 @@ inline void appendSpan(std::vector<Span>& runs, int32_t a, int32_t b)
 {
     static_assert(sizeof(Span) == sizeof(uint64_t), "Span is two 32-bit ints");
     const uint64_t word = __builtin_bit_cast(uint64_t, Span{a, b});
-    std::memcpy(&runs.emplace_back(), &word, sizeof word);
+    std::memcpy(static_cast<void*>(&runs.emplace_back()), &word, sizeof word);
 }
 
 } // namespace
