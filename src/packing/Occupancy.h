@@ -71,7 +71,8 @@ public:
 
     /// forEachSet() in decreasing k when @a down, else increasing, that does not note reads
     /// above the ready top: for a probe that reads ahead of the trials it stands for, and
-    /// notes (with any()) only the read its trials would have made.
+    /// notes (with any()) only the read its trials would have made. forEachSet() is this
+    /// scan upwards with the note.
     template <typename F>
     bool scanSet(int32_t i, int32_t j, int32_t z0, int32_t z1, bool down, F&& f) const;
 
@@ -174,33 +175,17 @@ inline bool Occupancy::any(int32_t i, int32_t j, int32_t z0, int32_t z1) const
 template <typename F>
 bool Occupancy::forEachSet(int32_t i, int32_t j, int32_t z0, int32_t z1, F&& f) const
 {
-    if (z0 > z1) return true;
-    if (!inColumns(i, j)) {
-        for (int32_t k = z0; k <= z1; ++k)
-            if (!f(k)) return false;
-        return true;
-    }
-    // Parts below and above the domain are occupied.
-    for (int32_t k = z0; k <= std::min(z1, mK0 - 1); ++k)
-        if (!f(k)) return false;
-    const size_t col = columnIndex(i, j);
-    const int32_t a = std::max(z0, mK0) - mK0, b = std::min(z1, mReadyK1) - mK0;
-    for (int32_t c = a >> 6; a <= b && c <= (b >> 6); ++c) {
-        const uint64_t* w = chunk(c);
-        if (!w) continue;
-        const int lo = (c == (a >> 6)) ? (a & 63) : 0;
-        const int hi = (c == (b >> 6)) ? (b & 63) : 63;
-        uint64_t bits = w[col] & bitRange(lo, hi);
-        while (bits) {
-            const int n = __builtin_ctzll(bits);
-            if (!f(mK0 + (c << 6) + n)) return false;
-            bits &= bits - 1;
+    // scanSet() upwards, noting the read above the ready top as any() does (in the
+    // columns only) when the scan gets there.
+    const bool inside = inColumns(i, j);
+    bool noted = false;
+    return scanSet(i, j, z0, z1, false, [&](int32_t k) {
+        if (inside && !noted && k > mReadyK1) {
+            noteAboveReady();
+            noted = true;
         }
-    }
-    if (z1 > mReadyK1) noteAboveReady();
-    for (int32_t k = std::max(z0, mReadyK1 + 1); k <= z1; ++k)
-        if (!f(k)) return false;
-    return true;
+        return f(k);
+    });
 }
 
 template <typename F>

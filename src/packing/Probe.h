@@ -124,6 +124,13 @@ bool probeDifference(const Occupancy& occ, const VoxelSet& A, const Ijk& a, cons
     return true;
 }
 
+/// @return true when the voxel beyond run @a r of a column [r0, rEnd) in direction
+///         @a sign along z (below it for -1) is the set's own: the next run touches it
+inline bool runTouchesNext(const Span* r, const Span* r0, const Span* rEnd, int sign)
+{
+    return sign < 0 ? (r != r0 && (r - 1)->z1 == r->z0 - 1) : (r + 1 != rEnd && (r + 1)->z0 == r->z1 + 1);
+}
+
 /// probeDifference() of a unit move along z: (A placed at a + sign z) minus (A placed at
 /// a) is one voxel per run, below each run (sign -1) or above it (+1), unless a
 /// neighbouring run of the column holds it, so it is visited without computing
@@ -140,8 +147,7 @@ bool probeVerticalMove(const Occupancy& occ, const VoxelSet& A, const Ijk& a, in
             if (r == rEnd) continue;
             const int32_t wj = A.j0() + cb + a.j;
             for (const Span* r0 = r; r != rEnd; ++r) {
-                if (sign < 0 ? (r != r0 && (r - 1)->z1 == r->z0 - 1) : (r + 1 != rEnd && (r + 1)->z0 == r->z1 + 1))
-                    continue; // touching runs: the voxel is the set's own
+                if (runTouchesNext(r, r0, rEnd, sign)) continue;
                 const int32_t k = (sign < 0 ? r->z0 - 1 : r->z1 + 1) + a.k;
                 if (!occ.any(wi, wj, k, k)) continue;
                 if (self && setContains(*self, s, wi, wj, k)) continue;

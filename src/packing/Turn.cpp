@@ -101,8 +101,7 @@ int EngineTurn::moveAlongZ(int sign, int n, const std::function<bool()>& attempt
             const Span* rEnd = cur.columnEnd(ca, cb);
             const int32_t wj = cur.j0() + cb + from.j;
             for (const Span* r0 = r; r != rEnd && blocked > 1; ++r) {
-                if (sign < 0 ? (r != r0 && (r - 1)->z1 == r->z0 - 1) : (r + 1 != rEnd && (r + 1)->z0 == r->z1 + 1))
-                    continue; // touching runs: the voxel is the set's own
+                if (runTouchesNext(r, r0, rEnd, sign)) continue;
                 const int32_t k1 = (sign < 0 ? r->z0 - 1 : r->z1 + 1) + from.k; // probed by trial 1
                 const int32_t kFar = k1 + sign * (blocked - 2);                 // by the last trial that can still come first
                 const int32_t lo = std::min(k1, kFar), hi = std::max(k1, kFar);
