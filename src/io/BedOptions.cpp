@@ -129,6 +129,13 @@ std::vector<Option> makeOptions()
     o.push_back(numberField("packing", "lock_depth", "d_pv", Range::positive(),
         "depth below the bed top at which resting pellets lock (become static obstacles), "
         "in pellet diameters (the largest d_pv)", pk, &P::lockDepth));
+    o.push_back({"packing", "sleep", ValueType::Choice, "", Range::any(), {"off", "on"}, false,
+        "\"on\": a pellet at rest takes no turns while no pellet that is not at rest comes "
+        "within reach of it (as rigid-body solvers let resting bodies sleep); the taps of the "
+        "resting pellets are part of the compaction, so a bed packs in about half the time but "
+        "about 0.01 looser than with \"off\", the calibrated default (docs/engine.md)",
+        [](const Bed& b) { Value v; v.text = b.packing.sleep ? "on" : "off"; return v; },
+        [](Bed& b, const Value& v) { b.packing.sleep = v.text == "on"; }});
     o.push_back(integerField("packing", "max_steps", "steps", Range::closed(1, INT64_MAX_D),
         "the run stops after this many steps", pk, &P::maxSteps));
     o.push_back(numberField("packing", "rotation_cap", "mm", Range::positive(),

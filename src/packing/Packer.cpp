@@ -84,6 +84,9 @@ private:
     void saveBlockers();
     void restoreBlockers();
     void placeStartPellets();
+    /// The pellets that take turns this step (mMobile): every unlocked one, but with
+    /// packing.sleep not those at rest that no moving pellet comes near.
+    void collectMobile();
     void playTurns(int64_t step);
     void settle();
     void lock();
@@ -194,6 +197,31 @@ void Engine::settle()
     }
 }
 
+void Engine::collectMobile()
+{
+    mMobile.clear();
+    if (!mParams.sleep) {
+        for (size_t n = 0; n < mPellets.size(); ++n)
+            if (mPellets[n].status != PelletStatus::Locked) mMobile.push_back(n);
+        return;
+    }
+    // Sleeping (packing.sleep): a pellet at rest sits the step out unless the reach box of
+    // a pellet that is not at rest touches its own, the neighbourhood lock() uses.
+    thread_local std::vector<detail::Box> awake;
+    awake.clear();
+    for (const PelletState& st : mPellets)
+        if (st.status != PelletStatus::Locked && st.status != PelletStatus::AtRest) awake.push_back(detail::reachBoxOf(st));
+    for (size_t n = 0; n < mPellets.size(); ++n) {
+        const PelletState& st = mPellets[n];
+        if (st.status == PelletStatus::Locked) continue;
+        if (st.status == PelletStatus::AtRest) {
+            const detail::Box box = detail::reachBoxOf(st);
+            if (std::none_of(awake.begin(), awake.end(), [&](const detail::Box& b) { return b.touches(box); })) continue;
+        }
+        mMobile.push_back(n);
+    }
+}
+
 void Engine::lock()
 {
     // Lock resting pellets buried deeper than the lock depth: they never move again. As
@@ -206,8 +234,8 @@ void Engine::lock()
     thread_local std::vector<detail::Box> moving;
     moving.clear();
     bool anyCandidate = false;
-    for (size_t idx : mMobile) {
-        const PelletState& st = mPellets[idx];
+    // Every unlocked pellet: those of this step's turns, and those asleep (packing.sleep).
+    for (const PelletState& st : mPellets) {
         if (st.status != PelletStatus::AtRest && st.status != PelletStatus::Locked)
             moving.push_back(detail::reachBoxOf(st));
         else if (st.status == PelletStatus::AtRest && voxelCentre(st.anchor.k, mH) < lockBelow)
@@ -215,7 +243,7 @@ void Engine::lock()
     }
     if (!anyCandidate) return;
     std::vector<size_t> lock;
-    for (size_t idx : mMobile) {
+    for (size_t idx = 0; idx < mPellets.size(); ++idx) {
         const PelletState& st = mPellets[idx];
         if (st.status != PelletStatus::AtRest || voxelCentre(st.anchor.k, mH) >= lockBelow) continue;
         const detail::Box box = detail::reachBoxOf(st);
@@ -350,9 +378,7 @@ PackResult Engine::run()
             stopped = StopReason::MaxSteps;
             break;
         }
-        mMobile.clear();
-        for (size_t n = 0; n < mPellets.size(); ++n)
-            if (mPellets[n].status != PelletStatus::Locked) mMobile.push_back(n);
+        collectMobile();
         // Every pellet that has touched something lies below mSurfaceK, falling pellets
         // below their entry place (ensured in place()).
         ensureReady(std::max(mSurfaceK, mOcc.k0()) + mReach);

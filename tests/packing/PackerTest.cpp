@@ -155,6 +155,50 @@ TEST(PackerTest, SameSeedSameBedAtAnyThreadCount)
     EXPECT_NE(one, other) << "different seeds gave the same bed";
 }
 
+TEST(PackerTest, SleepingRestingPelletsGiveAValidBedInFewerTurnsAtAnyThreadCount)
+{
+    Bed bed = smallBed(makeRing(5.0, 5.0, 2.0), 24, 0.5, 24.0, 60.0, PackMode::Cgp, 3);
+    const PackResult awake = packBed(bed);
+    bed.packing.sleep = true;
+    PackOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    // Counts the moves of pellets that were at rest before the step: a sleeping pellet is
+    // woken by a moving neighbour, and then takes its turns (and hops) again.
+    struct WokenMoves final : PackObserver {
+        bool wantsPoses() const override { return true; }
+        void afterStep(int64_t, const std::vector<PelletRecord>& pellets, const std::vector<PelletStatus>& status) override
+        {
+            for (size_t n = 0; n < pellets.size() && n < last.size(); ++n)
+                if (lastStatus[n] == PelletStatus::AtRest && pellets[n].pose.com != last[n]) ++moves;
+            last.clear();
+            for (const auto& p : pellets) last.push_back(p.pose.com);
+            lastStatus = status;
+        }
+        std::vector<Vec3d> last;
+        std::vector<PelletStatus> lastStatus;
+        long moves = 0;
+    } woken;
+    one.observer = &woken;
+    const PackResult asleep = packBed(bed, one);
+    one.observer = nullptr;
+    ASSERT_EQ(asleep.stopped, StopReason::Complete) << asleep.message;
+    EXPECT_GT(woken.moves, 0) << "no resting pellet was ever woken";
+    expectValidBed(bed, asleep);
+    EXPECT_EQ(asleep.atRest + asleep.locked, 24);
+    // Resting pellets sit steps out: far fewer turns than steps x pellets awake.
+    EXPECT_LT(double(asleep.turns), 0.8 * double(awake.turns)) << asleep.turns << " turns against " << awake.turns;
+    EXPECT_LT(double(asleep.turns), 0.8 * double(asleep.steps) * 24.0);
+    // Still one bed whatever the thread count.
+    const PackResult asleep2 = packBed(bed, two);
+    ASSERT_EQ(asleep2.pellets.size(), asleep.pellets.size());
+    EXPECT_EQ(asleep2.turns, asleep.turns);
+    for (size_t n = 0; n < asleep.pellets.size(); ++n) {
+        EXPECT_EQ(asleep2.pellets[n].pose.com, asleep.pellets[n].pose.com) << "pellet " << n + 1;
+        EXPECT_EQ(asleep2.pellets[n].pose.rotation.coeffs(), asleep.pellets[n].pose.rotation.coeffs()) << "pellet " << n + 1;
+    }
+}
+
 TEST(PackerTest, FeedBlockedStopsWithMessageAndKeepsWhatWasPacked)
 {
     // 200 pellets cannot fit in a short narrow column.

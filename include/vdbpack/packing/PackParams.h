@@ -64,6 +64,10 @@ struct PackParams {
     double rotationCap = 1.0;           ///< mm: largest distance any point of a pellet sweeps in one rotation
     int rotationRetries = 3;            ///< blocked rotations are retried this often at half the angle
     int64_t feedBlockLimit = 5000;      ///< steps a pellet may wait for a free entry position before the run stops
+    /// A pellet at rest takes no turns while no pellet that is not at rest comes within
+    /// reach of it (as rigid-body solvers let resting bodies sleep): about half the cost,
+    /// beds about 0.01 looser than the calibrated defaults (docs/engine.md). Off by default.
+    bool sleep = false;
     WalkParams walk;                    ///< mode "walk", and cgp's taps where the paper reads them as walk turns
     CgpParams cgp;                      ///< mode "cgp"
 };
