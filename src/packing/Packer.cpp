@@ -87,6 +87,10 @@ private:
     /// The pellets that take turns this step (mMobile): every unlocked one, but with
     /// packing.sleep not those at rest that no moving pellet comes near.
     void collectMobile();
+    /// Fill @a out with the reach boxes of the pellets neither at rest nor locked.
+    void movingBoxes(std::vector<detail::Box>& out) const;
+    /// @return true when @a box touches one of @a boxes
+    static bool touchesAny(const detail::Box& box, const std::vector<detail::Box>& boxes);
     void playTurns(int64_t step);
     void settle();
     void lock();
@@ -208,18 +212,25 @@ void Engine::collectMobile()
     // Sleeping (packing.sleep): a pellet at rest sits the step out unless the reach box of
     // a pellet that is not at rest touches its own, the neighbourhood lock() uses.
     thread_local std::vector<detail::Box> awake;
-    awake.clear();
-    for (const PelletState& st : mPellets)
-        if (st.status != PelletStatus::Locked && st.status != PelletStatus::AtRest) awake.push_back(detail::reachBoxOf(st));
+    movingBoxes(awake);
     for (size_t n = 0; n < mPellets.size(); ++n) {
         const PelletState& st = mPellets[n];
         if (st.status == PelletStatus::Locked) continue;
-        if (st.status == PelletStatus::AtRest) {
-            const detail::Box box = detail::reachBoxOf(st);
-            if (std::none_of(awake.begin(), awake.end(), [&](const detail::Box& b) { return b.touches(box); })) continue;
-        }
+        if (st.status == PelletStatus::AtRest && !touchesAny(detail::reachBoxOf(st), awake)) continue;
         mMobile.push_back(n);
     }
+}
+
+void Engine::movingBoxes(std::vector<detail::Box>& out) const
+{
+    out.clear();
+    for (const PelletState& st : mPellets)
+        if (st.status != PelletStatus::AtRest && st.status != PelletStatus::Locked) out.push_back(detail::reachBoxOf(st));
+}
+
+bool Engine::touchesAny(const detail::Box& box, const std::vector<detail::Box>& boxes)
+{
+    return std::any_of(boxes.begin(), boxes.end(), [&](const detail::Box& b) { return b.touches(box); });
 }
 
 void Engine::lock()
@@ -229,27 +240,18 @@ void Engine::lock()
     // every unlocked pellet touching its box is at rest too (so no locked pellet is left
     // hanging over a neighbour that still sinks).
     const double lockBelow = mBedTop - mParams.lockDepth * mD;
-    // The boxes of the pellets still moving, once (there are few of them; the resting
-    // candidates may be many in a tall bed).
+    // Every unlocked pellet counts: those of this step's turns, and those asleep
+    // (packing.sleep). The boxes of the pellets still moving are gathered once (there are
+    // few of them; the resting candidates may be many in a tall bed).
+    auto candidate = [&](const PelletState& st) {
+        return st.status == PelletStatus::AtRest && voxelCentre(st.anchor.k, mH) < lockBelow;
+    };
+    if (std::none_of(mPellets.begin(), mPellets.end(), candidate)) return;
     thread_local std::vector<detail::Box> moving;
-    moving.clear();
-    bool anyCandidate = false;
-    // Every unlocked pellet: those of this step's turns, and those asleep (packing.sleep).
-    for (const PelletState& st : mPellets) {
-        if (st.status != PelletStatus::AtRest && st.status != PelletStatus::Locked)
-            moving.push_back(detail::reachBoxOf(st));
-        else if (st.status == PelletStatus::AtRest && voxelCentre(st.anchor.k, mH) < lockBelow)
-            anyCandidate = true;
-    }
-    if (!anyCandidate) return;
+    movingBoxes(moving);
     std::vector<size_t> lock;
-    for (size_t idx = 0; idx < mPellets.size(); ++idx) {
-        const PelletState& st = mPellets[idx];
-        if (st.status != PelletStatus::AtRest || voxelCentre(st.anchor.k, mH) >= lockBelow) continue;
-        const detail::Box box = detail::reachBoxOf(st);
-        if (std::none_of(moving.begin(), moving.end(), [&](const detail::Box& b) { return b.touches(box); }))
-            lock.push_back(idx);
-    }
+    for (size_t idx = 0; idx < mPellets.size(); ++idx)
+        if (candidate(mPellets[idx]) && !touchesAny(detail::reachBoxOf(mPellets[idx]), moving)) lock.push_back(idx);
     for (size_t idx : lock) mPellets[idx].status = PelletStatus::Locked;
 }
 
