@@ -65,6 +65,11 @@ MEAN_BEDS = [b for b in HC_BEDS if b not in OUT_OF_MEAN]
 # cylinders; the mesh runs share the rings' contact model.
 RIGID_BODY = [("HC1_n180_s1", "hc1", "convex hull"), ("HC1mesh_n180_s1", "hc1", "triangle mesh"),
               ("HC1mesh_n180_s2", "hc1", "triangle mesh"), ("HC4_n205_s1", "hc4", "triangle mesh")]
+# Rigid-body beds with clean contacts (data/reference/bullet/README.md: Bullet, every pellet a
+# convex prism or a compound of convex ring sectors, friction 0.5, no taps): per bed, its runs.
+# The like-for-like physics reference of every bed's structure, solid and ring alike.
+RIGID_BODY_CLEAN = {"hc1": ["HC1_n180_s1", "HC1_n180_s2", "HC1_n180_s3"], "hc2": ["HC2_n180_s1", "HC2_n180_s2"],
+                    "hc3": ["HC3_n190_s1", "HC3_n190_s2"], "hc4": ["HC4_n205_s1", "HC4_n205_s2", "HC4_n205_s3"]}
 COLOURS = {"cgp": "#1f77b4", "walk": "#d62728"}
 PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
 
@@ -667,20 +672,26 @@ def structure_cells(values):
             for v, (_, _, as_pct) in zip(values, STRUCTURE)]
 
 
+def analyse_pose_table(source, run, bed, work, h, vdbpack):
+    """summary.json of `vdbpack analyze --poses data/reference/SOURCE/RUN/poses.csv --bed BED` at h."""
+    poses = REPO / "data" / "reference" / source / run / "poses.csv"
+    folder = work / "rigid-body" / f"{h:g}" / source / run
+    cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(bed_file(bed)), "--voxel-size", f"{h:g}",
+           "-o", str(folder), "--no-report", "-q"]
+    proc = subprocess.run(cmd, capture_output=True, text=True)
+    if proc.returncode != 0:
+        die(f"analysis of the rigid-body bed {source}/{run} failed ({proc.returncode}):\n  {' '.join(cmd)}\n{proc.stderr.strip()}")
+    return json.loads((folder / "summary.json").read_text())
+
+
 def rigid_body_figures(work, h, vdbpack):
-    """Our analysis of the rigid-body pose tables (data/reference/blender) at voxel size h:
-    {run: (contact model, summary)}. Each is `vdbpack analyze --poses ... --bed ...`."""
-    out = {}
-    for run, bed, contact in RIGID_BODY:
-        poses = REPO / "data" / "reference" / "blender" / run / "poses.csv"
-        folder = work / "rigid-body" / f"{h:g}" / run
-        cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(bed_file(bed)), "--voxel-size", f"{h:g}",
-               "-o", str(folder), "--no-report", "-q"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode != 0:
-            die(f"analysis of the rigid-body bed {run} failed ({proc.returncode}):\n  {' '.join(cmd)}\n{proc.stderr.strip()}")
-        out[run] = (contact, json.loads((folder / "summary.json").read_text()))
-    return out
+    """Our analysis of the rigid-body pose tables at voxel size h: ({run: (contact model,
+    summary)} of data/reference/blender, {bed: [summary of each run]} of the clean beds of
+    data/reference/bullet)."""
+    blender = {run: (contact, analyse_pose_table("blender", run, bed, work, h, vdbpack)) for run, bed, contact in RIGID_BODY}
+    clean = {bed: [analyse_pose_table("bullet", run, bed, work, h, vdbpack) for run in runs]
+             for bed, runs in RIGID_BODY_CLEAN.items()}
+    return blender, clean
 
 
 def structure_section(main, study, work, vdbpack):
@@ -696,11 +707,14 @@ def structure_section(main, study, work, vdbpack):
            "fraction over the solid share of the pellet's outer cylinder: how densely the outer shapes "
            "pack), the share of a bulk ring's hole that other pellets fill (mean, and the share of "
            "rings above 1 %), and the share of bulk pellets tilted 50-70° from vertical. All over the "
-           "bulk zone, means over the replicates. The rigid-body beds (Blender/Bullet, "
-           "data/reference/blender/README.md) are measured by the same analysis at the same voxel "
-           "size (`vdbpack analyze --poses`); their triangle-mesh contacts let pellets overlap a "
+           "bulk zone, means over the replicates. The rigid-body beds are measured by the same "
+           "analysis at the same voxel size (`vdbpack analyze --poses`): those poured with Blender "
+           "(data/reference/blender/README.md), whose triangle-mesh contacts let pellets overlap a "
            "little, which packs them denser (HC1: 0.378 with hull contacts, 0.32-0.33 with mesh "
-           "contacts at 0.2 mm).", ""]
+           "contacts at 0.2 mm), and the clean ones poured with Bullet itself "
+           "(data/reference/bullet/README.md: every pellet a convex prism or a compound of convex "
+           "ring sectors, so solid and ring beds share one contact model that does not overlap; "
+           "a mean over its seeds).", ""]
     refs = {}
     for h in sizes:
         refs[h] = rigid_body_figures(work, h, vdbpack)
@@ -710,19 +724,24 @@ def structure_section(main, study, work, vdbpack):
                 rs = [r for r in results if r["res"] == h] or [r for r in study.get(bed, {}).get(h, []) if mode == "cgp"]
                 if rs:
                     rows.append([bed.upper(), f"ours {mode} ({len(rs)})"] + structure_cells(structure_values([r["summary"] for r in rs])))
-        for run, (contact, summary) in refs[h].items():
+        blender, clean = refs[h]
+        for run, (contact, summary) in blender.items():
             rows.append([run, f"rigid body, {contact}"] + structure_cells(structure_values([summary])))
+        for bed, summaries in clean.items():
+            rows.append([bed.upper(), f"rigid body, clean contacts ({len(summaries)})"] + structure_cells(structure_values(summaries)))
         out += [f"### At {h:g} mm", ""] + table(["bed", "source"] + heads, rows)
     # The targets: HC1 against the hull reference; the rings' envelope gain; leaning rings.
     lines = []
     for h in sizes:
-        hull = structure_values([refs[h]["HC1_n180_s1"][1]])
         ours = [r["summary"] for r in main.get("hc1", {}).get("cgp", []) if r["res"] == h] or \
                [r["summary"] for r in study.get("hc1", {}).get(h, [])]
-        if ours:
-            v = structure_values(ours)
+        if not ours:
+            continue
+        v = structure_values(ours)
+        for name, hull in (("the hull reference (Blender, HC1_n180_s1)", structure_values([refs[h][0]["HC1_n180_s1"][1]])),
+                           ("the clean rigid-body beds (Bullet, mean)", structure_values(refs[h][1]["hc1"]))):
             dw, dc = v[0] - hull[0], v[2] - hull[2]
-            lines.append(f"- HC1 cgp at {h:g} mm against the hull reference: wall layer (0.5 d_pv) {dw:+.3f} "
+            lines.append(f"- HC1 cgp at {h:g} mm against {name}: wall layer (0.5 d_pv) {dw:+.3f} "
                          f"(target within 0.05: {yn(abs(dw) <= 0.05)}), core {dc:+.3f} (target within 0.03: "
                          f"{yn(abs(dc) <= 0.03)})")
     h = sizes[0]
@@ -735,16 +754,21 @@ def structure_section(main, study, work, vdbpack):
             lines.append(f"- envelope gain over HC1 (envelope solid share / HC1's), {mode} at {h:g} mm: {gains}"
                          + (f" (target HC4 at least 1.04: {yn(env['hc4'][mode] / env['hc1'][mode] >= 1.04)})"
                             if mode == "cgp" and env.get("hc4", {}).get(mode) else ""))
-    mesh = [structure_values([refs[h][r][1]])[3] for r in ("HC1mesh_n180_s1", "HC1mesh_n180_s2")]
-    ring = structure_values([refs[h]["HC4_n205_s1"][1]])[3]
-    lines.append(f"- envelope gain, rigid body at {h:g} mm: HC4_n205_s1 over the HC1 mesh runs {ring / statistics.fmean(mesh):.3f}, "
-                 f"over the HC1 hull run {ring / structure_values([refs[h]['HC1_n180_s1'][1]])[3]:.3f}; measured "
+    blender, clean = refs[h]
+    mesh = [structure_values([blender[r][1]])[3] for r in ("HC1mesh_n180_s1", "HC1mesh_n180_s2")]
+    ring = structure_values([blender["HC4_n205_s1"][1]])[3]
+    clean_env = {b: structure_values(summaries)[3] for b, summaries in clean.items()}
+    lines.append(f"- envelope gain, clean rigid body at {h:g} mm (Bullet, seed means): "
+                 + ", ".join(f"{b.upper()} {clean_env[b] / clean_env['hc1']:.3f}" for b in ("hc2", "hc3", "hc4")))
+    lines.append(f"- envelope gain, rigid body with mesh rings at {h:g} mm: HC4_n205_s1 over the HC1 mesh runs {ring / statistics.fmean(mesh):.3f}, "
+                 f"over the HC1 hull run {ring / structure_values([blender['HC1_n180_s1'][1]])[3]:.3f}; measured "
                  f"(Table 1, (1 - voidage) / solid share): HC4 over HC1 "
                  f"{(1 - REFERENCE['hc4']['measured_bulk_voidage']) / (1 - (6 / 12.7) ** 2) / (1 - REFERENCE['hc1']['measured_bulk_voidage']):.3f}")
     if "hc4" in main and "cgp" in main["hc4"]:
         lean = structure_values([r["summary"] for r in main["hc4"]["cgp"] if r["res"] == h])[6]
         if lean is not None:
-            lines.append(f"- HC4 cgp bulk rings tilted 50-70°: {100 * lean:.1f} % (target under 15 %: {yn(lean < 0.15)})")
+            lines.append(f"- HC4 cgp bulk rings tilted 50-70°: {100 * lean:.1f} % (target under 15 %: {yn(lean < 0.15)}; "
+                         f"the clean rigid body {100 * structure_values(clean['hc4'])[6]:.1f} %)")
     return out + lines + [""]
 
 
