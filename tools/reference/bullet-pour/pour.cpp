@@ -66,15 +66,15 @@ struct Args {
 
 [[noreturn]] void usage(const std::string& why)
 {
-    std::fprintf(stderr,
-                 "pour: %s\n"
+    std::fprintf(why.empty() ? stdout : stderr,
+                 "%s%s%s"
                  "usage: pour --out DIR [--hole MM] [--n N] [--seed S] [--diameter MM] [--height MM]\n"
                  "            [--column MM] [--dt S] [--iterations N] [--friction F] [--restitution E]\n"
                  "            [--margin MM] [--segments N] [--sectors N] [--batch N] [--interval S]\n"
                  "            [--settle-max S] [--settle-tol MM]\n"
                  "            [--taps N] [--tap-amplitude MM] [--tap-frequency HZ] [--tap-pause S]\n",
-                 why.c_str());
-    std::exit(2);
+                 why.empty() ? "" : "pour: ", why.c_str(), why.empty() ? "" : "\n");
+    std::exit(why.empty() ? 0 : 2);
 }
 
 double number(const char* key, const char* text)
@@ -90,6 +90,7 @@ Args parse(int argc, char** argv)
     Args a;
     for (int i = 1; i < argc; ++i) {
         const std::string k = argv[i];
+        if (k == "-h" || k == "--help") usage("");
         if (i + 1 >= argc) usage(k + " needs a value");
         const char* v = argv[++i];
         auto positive = [&](double x) {
@@ -121,7 +122,10 @@ Args parse(int argc, char** argv)
         else if (k == "--taps") a.tapCount = count(number(k.c_str(), v), 0);
         else if (k == "--tap-amplitude") a.tapAmplitude = positive(number(k.c_str(), v));
         else if (k == "--tap-frequency") a.tapFrequency = positive(number(k.c_str(), v));
-        else if (k == "--tap-pause") a.tapPause = number(k.c_str(), v);
+        else if (k == "--tap-pause") {
+            a.tapPause = number(k.c_str(), v);
+            if (a.tapPause < 0) usage(k + " must be >= 0, got " + v);
+        }
         else usage("unknown option " + k);
     }
     if (a.out.empty()) usage("--out is required");
