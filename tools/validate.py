@@ -738,8 +738,9 @@ def structure_section(main, study, work, vdbpack):
         if not ours:
             continue
         v = structure_values(ours)
-        for name, hull in (("the hull reference (Blender, HC1_n180_s1)", structure_values([refs[h][0]["HC1_n180_s1"][1]])),
-                           ("the clean rigid-body beds (Bullet, mean)", structure_values(refs[h][1]["hc1"]))):
+        blender, clean = refs[h]
+        for name, hull in (("the hull reference (Blender, HC1_n180_s1)", structure_values([blender["HC1_n180_s1"][1]])),
+                           ("the clean rigid-body beds (Bullet, mean)", structure_values(clean["hc1"]))):
             dw, dc = v[0] - hull[0], v[2] - hull[2]
             lines.append(f"- HC1 cgp at {h:g} mm against {name}: wall layer (0.5 d_pv) {dw:+.3f} "
                          f"(target within 0.05: {yn(abs(dw) <= 0.05)}), core {dc:+.3f} (target within 0.03: "

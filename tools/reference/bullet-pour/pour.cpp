@@ -172,10 +172,6 @@ btConvexHullShape* prism(const std::vector<btVector3>& poly, double h, double ma
     return shape;
 }
 
-struct Pellet {
-    btRigidBody* body = nullptr;
-};
-
 } // namespace
 
 int main(int argc, char** argv)
