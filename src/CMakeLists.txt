@@ -22,6 +22,8 @@ add_library(vdbpack STATIC
   io/VdbFile.cpp
   io/AnalyzeVdb.cpp
   io/AnalyzePoses.cpp
+  io/PoseTableKinds.cpp
+  io/StartPoses.cpp
   io/PackOutput.cpp
   io/Replicates.cpp
   io/SurfaceExport.cpp

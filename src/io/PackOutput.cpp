@@ -99,6 +99,12 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     j["occupancy_memory_mb"] = double(res.occupancyBytes) / (1024.0 * 1024.0);
     j["occupancy_top_mm"] = res.occupancyTopMm;
     j["step_replays"] = res.stepReplays;
+    if (!info.startPoses.empty()) {
+        j["start_poses"] = info.startPoses;
+        j["start_pellets_nudged"] = res.startNudged;
+        j["start_pellets_lifted"] = res.startLifted;
+        j["start_lift_max_mm"] = res.startLiftMaxMm;
+    }
     return j;
 }
 

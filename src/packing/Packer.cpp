@@ -11,6 +11,7 @@
 #include "packing/Turn.h"
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Format.h>
 #include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/packing/Random.h>
 
@@ -304,17 +305,54 @@ bool Engine::place(int kind, const Quatd& rotation, const VoxelSet& s, const Ijk
 
 void Engine::placeStartPellets()
 {
-    for (size_t n = 0; n < mOpt.startPellets.size(); ++n) {
-        const StartPellet& sp = mOpt.startPellets[n];
+    const std::vector<StartPellet>& start = mOpt.startPellets;
+    // The nudges within the limit, nearest first (ties: the higher, then in index order),
+    // and the sideways ones among them for the lifts.
+    const int32_t r = int32_t(std::floor(START_NUDGE_MM / mH));
+    auto norm2 = [](const Ijk& d) { return d.i * d.i + d.j * d.j + d.k * d.k; };
+    std::vector<Ijk> nudges, sideways;
+    for (int32_t a = -r; a <= r; ++a)
+        for (int32_t b = -r; b <= r; ++b)
+            for (int32_t c = -r; c <= r; ++c)
+                if (norm2(Ijk{a, b, c}) * mH * mH <= START_NUDGE_MM * START_NUDGE_MM + 1e-9) nudges.push_back(Ijk{a, b, c});
+    std::stable_sort(nudges.begin(), nudges.end(), [&](const Ijk& x, const Ijk& y) {
+        return norm2(x) < norm2(y) || (norm2(x) == norm2(y) && x.k > y.k);
+    });
+    std::copy_if(nudges.begin(), nudges.end(), std::back_inserter(sideways), [](const Ijk& d) { return d.k == 0; });
+    const int32_t maxLift = int32_t(std::ceil(mD / mH));
+    // Lowest first, so that a pellet moved off its neighbours below goes up, not into them.
+    std::vector<size_t> order(start.size());
+    for (size_t n = 0; n < order.size(); ++n) order[n] = n;
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return start[x].pose.com.z() < start[y].pose.com.z(); });
+    for (size_t n : order) {
+        const StartPellet& sp = start[n];
         if (sp.kind < 0 || size_t(sp.kind) >= mBed.population.kinds.size())
             throw PackError("start pellet " + std::to_string(n + 1) + ": no pellet kind " + std::to_string(sp.kind));
         const Ijk at{int32_t(std::floor(sp.pose.com.x() / mH)), int32_t(std::floor(sp.pose.com.y() / mH)),
                      int32_t(std::floor(sp.pose.com.z() / mH))};
         const Quatd q = sp.pose.rotation.normalized();
         const VoxelSet s = voxelize(*mBed.population.kinds[size_t(sp.kind)].shape, detail::anchorPose(q, mH), mH);
-        if (!place(sp.kind, q, s, at))
-            throw PackError("start pellet " + std::to_string(n + 1) + " overlaps the container or another pellet");
+        auto tryAt = [&](const Ijk& d, int32_t lift) { return place(sp.kind, q, s, Ijk{at.i + d.i, at.j + d.j, at.k + d.k + lift}); };
+        const auto nudged = std::find_if(nudges.begin(), nudges.end(), [&](const Ijk& d) { return tryAt(d, 0); });
+        if (nudged != nudges.end()) {
+            mResult.startNudged += norm2(*nudged) > 0;
+            continue;
+        }
+        int32_t lift = r + 1;
+        while (lift <= maxLift && std::none_of(sideways.begin(), sideways.end(), [&](const Ijk& d) { return tryAt(d, lift); })) ++lift;
+        if (lift > maxLift)
+            throw PackError("start pellet " + std::to_string(n + 1) + " at (" + formatNumber(sp.pose.com.x(), 6) + ", " +
+                            formatNumber(sp.pose.com.y(), 6) + ", " + formatNumber(sp.pose.com.z(), 6) +
+                            ") mm overlaps the container or another pellet, and no free place lies within " +
+                            formatNumber(START_NUDGE_MM) + " mm of it or up to a pellet diameter above it");
+        ++mResult.startLifted;
+        mResult.startLiftMaxMm = std::max(mResult.startLiftMaxMm, lift * mH);
     }
+    // Ids in the order of the start pellets, as they were given.
+    std::vector<PelletState> placed(start.size());
+    for (size_t m = 0; m < order.size(); ++m) placed[order[m]] = std::move(mPellets[m]);
+    for (size_t n = 0; n < placed.size(); ++n) placed[n].id = int(n) + 1;
+    mPellets = std::move(placed);
 }
 
 bool Engine::allSettled() const

@@ -450,6 +450,38 @@ TEST_F(CliTest, ModeAndOverridesAreRecordedAndTheEffectiveBedReproducesTheRun)
     EXPECT_EQ(readText(out / "pellets.csv"), readText(again / "pellets.csv"));
 }
 
+TEST_F(CliTest, FromSettlesTheGivenBedAndFeedsNothingMore)
+{
+    // A packed bed given back (pellets.csv): its pellets are placed where they were (the
+    // lattice holds its own poses exactly, so none is moved to make room) and settle on,
+    // and nothing more is fed, whatever the bed file's count.
+    const fs::path first = mDir / "first";
+    ASSERT_EQ(packDemo(first, {"--seed", "3"}).code, 0);
+    const fs::path again = mDir / "again";
+    const Exit e = run({"pack", "-q", "--no-analysis", bedPath("demo.toml"), "-o", again.string(), "--from",
+                        (first / "pellets.csv").string(), "feed.count=20"});
+    ASSERT_EQ(e.code, 0) << e;
+    const json r = readJson(again / "run.json");
+    EXPECT_EQ(r.value("pellets_fed", 0), 8);
+    EXPECT_EQ(r.value("start_poses", ""), (first / "pellets.csv").string());
+    EXPECT_EQ(r.value("start_pellets_nudged", -1), 0);
+    EXPECT_EQ(r.value("start_pellets_lifted", -1), 0);
+    const std::string a = readText(first / "pellets.csv"), b = readText(again / "pellets.csv");
+    EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), std::count(b.begin(), b.end(), '\n'));
+
+    // A table that names a kind the bed does not have, or a pellet outside the column.
+    const fs::path bad = mDir / "bad.csv";
+    writeText(bad, "id,kind,x_mm,y_mm,z_mm,qw,qx,qy,qz\n1,demo,0,0,5,1,0,0,0\n2,other,0,8,5,1,0,0,0\n");
+    const Exit k = run({"pack", "-q", "--no-analysis", bedPath("demo.toml"), "-o", (mDir / "k").string(), "--from", bad.string()});
+    EXPECT_EQ(k.code, 1) << k;
+    EXPECT_NE(k.err.find(bad.string() + ":3: column kind (field 2): unknown pellet kind \"other\""), std::string::npos) << k;
+    EXPECT_FALSE(fs::exists(mDir / "k" / "pellets.csv"));
+    writeText(bad, "id,x_mm,y_mm,z_mm,qw,qx,qy,qz\n1,0,0,5,1,0,0,0\n7,60,0,5,1,0,0,0\n");
+    const Exit o = run({"pack", "-q", "--no-analysis", bedPath("demo.toml"), "-o", (mDir / "o").string(), "--from", bad.string()});
+    EXPECT_EQ(o.code, 1) << o;
+    EXPECT_NE(o.err.find(bad.string() + ":3: columns x_mm,y_mm,z_mm: pellet 7"), std::string::npos) << o;
+}
+
 TEST_F(CliTest, MaxStepsExitsFourAndWritesTheBed)
 {
     const fs::path out = mDir / "out";

@@ -403,3 +403,35 @@ TEST(PackerTest, StepsThatReadAboveTheOccupancyTopArePlayedAgain)
     EXPECT_EQ(a.steps, b.steps);
     EXPECT_EQ(a.rotationsTried, b.rotationsTried);
 }
+
+TEST(PackerTest, StartPelletsThatOverlapAreMovedToTheNearestFreePlace)
+{
+    // Two spheres of 6 mm whose centres are 5.8 mm apart, side by side on the floor (as
+    // a tool with exact contacts and another rounding might give them): the second placed
+    // is moved the least that frees it, within START_NUDGE_MM, and both keep their ids in
+    // the order given; one placed inside the other is lifted clear of it.
+    Bed bed = smallBed(std::make_shared<Sphere>(6.0), 2, 0.3, 30.0, 40.0, PackMode::Cgp);
+    bed.packing.maxSteps = 1;
+    PackOptions opt;
+    for (double x : {-2.9, 2.9}) {
+        StartPellet sp;
+        sp.pose.com = Vec3d(x, 0.15, 3.2);
+        opt.startPellets.push_back(sp);
+    }
+    const PackResult res = packBed(bed, opt);
+    ASSERT_EQ(res.pellets.size(), 2u);
+    EXPECT_EQ(res.startNudged, 1);
+    EXPECT_EQ(res.startLifted, 0);
+    EXPECT_EQ(res.solids[0].overlapCount(res.solids[1]), 0u);
+    EXPECT_LT(res.pellets[0].pose.com.x(), 0.0) << "ids follow the order of the start pellets";
+    const double moved = std::abs(res.pellets[1].pose.com.x() - res.pellets[0].pose.com.x());
+    EXPECT_GE(moved, 5.8);
+    EXPECT_LE(moved, 5.8 + START_NUDGE_MM + 0.3);
+
+    opt.startPellets[1].pose.com = Vec3d(-2.0, 0.15, 3.2); // 0.9 mm from the first: lifted
+    const PackResult lifted = packBed(bed, opt);
+    EXPECT_EQ(lifted.startLifted, 1);
+    EXPECT_GT(lifted.startLiftMaxMm, START_NUDGE_MM);
+    EXPECT_EQ(lifted.solids[0].overlapCount(lifted.solids[1]), 0u);
+}
+

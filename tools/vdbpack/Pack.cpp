@@ -8,6 +8,7 @@
 #include <vdbpack/io/BedFile.h>
 #include <vdbpack/io/PackOutput.h>
 #include <vdbpack/io/Replicates.h>
+#include <vdbpack/io/StartPoses.h>
 #include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/packing/Packer.h>
 
@@ -44,6 +45,8 @@ struct PackCliOptions {
     int replicates = 1;
     bool analyze = true;
     bool report = true;
+    std::string from;                    ///< --from: the pose table the run starts from
+    std::vector<StartPellet> startPellets; ///< its pellets (run())
     std::vector<std::string> overrides;
 };
 
@@ -108,6 +111,7 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     PackOptions opt;
     opt.threads = threads;
     opt.observer = &line;
+    opt.startPellets = o.startPellets;
     const std::clock_t cpu0 = std::clock();
     PackResult res = packBed(bed, opt);
     line.finish();
@@ -118,6 +122,7 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     info.threads = threads;
     info.cpuSeconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     info.peakMemoryKb = processPeakMemoryKb();
+    info.startPoses = o.from;
     writePackOutput(outDir, bed, res, info);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -157,7 +162,7 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     return EXIT_OK;
 }
 
-int run(const PackCliOptions& o)
+int run(PackCliOptions& o)
 {
     std::vector<std::string> overrides = o.overrides;
     if (o.seed >= 0) overrides.push_back("packing.seed=" + std::to_string(o.seed));
@@ -165,6 +170,8 @@ int run(const PackCliOptions& o)
 
     Bed bed = loadBedFile(o.bedFile);
     applyOverrides(bed, overrides);
+    // A given bed to settle: its pellets are the run's, nothing more is fed.
+    if (!o.from.empty()) o.startPellets = startFromPoses(o.from, bed);
     checkOutputDirectory(o.outDir);
 
     const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
@@ -217,6 +224,11 @@ Runner addPackCommand(CLI::App& app)
     sub->add_option("--replicates", o->replicates,
                     "pack seeds seed .. seed+N-1 into OUTDIR/seed-S and average their profiles in OUTDIR")
         ->check(CLI::PositiveNumber);
+    sub->add_option("--from", o->from,
+                    "start from the bed of this pose table (pellets.csv, or id,x_mm,y_mm,z_mm,qw,qx,qy,qz from another tool) "
+                    "and settle it: its pellets are the run's and nothing more is fed; a pellet whose voxels overlap a "
+                    "neighbour's is moved to the nearest free place within 1 mm")
+        ->check(CLI::ExistingFile);
     sub->add_flag("!--no-analysis", o->analyze, "skip the voidage analysis at the end");
     sub->add_flag("!--no-report", o->report, "analyse, but write no report.html or pictures");
     sub->add_option("overrides", o->overrides, "bed-file overrides section.key=value, e.g. packing.rebound_probability=0.3");

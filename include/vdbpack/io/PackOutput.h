@@ -21,6 +21,7 @@ struct RunInfo {
     int threads = 0;                     ///< worker threads used
     double cpuSeconds = 0;               ///< process CPU time of the run
     long peakMemoryKb = 0;               ///< peak resident memory of the process when packBed() returned (kB)
+    std::string startPoses;              ///< the pose table the run started from (`pack --from`), or ""
 };
 
 /// @return the peak resident memory of this process so far (kB, getrusage's ru_maxrss)

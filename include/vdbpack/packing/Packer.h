@@ -67,12 +67,20 @@ struct StartPellet {
     Pose pose;     ///< the COM is moved to the centre of the voxel that holds it
 };
 
+/// The most a start pellet is moved sideways or down from the voxel that holds its COM to
+/// a free place (mm): a bed from another tool (exact contacts, another lattice) overlaps
+/// its neighbours once its centres sit on voxel centres.
+constexpr double START_NUDGE_MM = 1.0;
+
 struct PackOptions {
     int threads = 0;                  ///< worker threads; 0 = all cores
     PackObserver* observer = nullptr; ///< may be null
-    /// Pellets placed before the run starts; they count as fed and are in free fall
-    /// until they first touch something. Used by tests and experiments (a single pellet
-    /// on a slope, a tilted cylinder on the floor).
+    /// Pellets placed before the run starts (`pack --from`, tests), lowest centre first;
+    /// they count as fed and are in free fall until they first touch something. One whose
+    /// place is taken goes to the nearest free voxel centre within START_NUDGE_MM (ties:
+    /// the higher one); where there is none (a pellet wedged with exact contacts, which
+    /// the lattice cannot hold), it is lifted, by as little as frees it, up to one pellet
+    /// diameter, within START_NUDGE_MM sideways; else the run is refused.
     std::vector<StartPellet> startPellets;
     /// Voxels above the highest touched pellet to which the container is written into
     /// the occupancy before each step; 0 = about twice what a pellet can rise in a turn.
@@ -99,6 +107,9 @@ struct PackResult {
     int64_t rotationsTried = 0, rotationsDone = 0;
     int64_t commitConflicts = 0;       ///< turns rejected because of a neighbour's move in the same step
     int topUps = 0;                    ///< times feeding resumed after the bed settled below the fill height
+    long startNudged = 0;              ///< start pellets moved within START_NUDGE_MM to a free place
+    long startLifted = 0;              ///< start pellets lifted further to a free place
+    double startLiftMaxMm = 0;         ///< the largest lift (mm)
 };
 
 /// Pack @a bed (io's Bed is a PackInput). Never throws for a run that merely stops early (see PackResult::stopped);
