@@ -35,6 +35,7 @@ add_library(vdbpack STATIC
   packing/MotionModels.cpp
   packing/Moves.cpp
   packing/Support.cpp
+  packing/Descent.cpp
   packing/WalkModel.cpp
   packing/CgpModel.cpp
   packing/Turn.cpp

@@ -26,6 +26,7 @@ add_executable(vdbpack_tests
   packing/TurnTest.cpp
   packing/MotionModelTest.cpp
   packing/SupportTest.cpp
+  packing/DescentTest.cpp
   packing/RandomTest.cpp
   analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp
   cli/CliTest.cpp cli/ValidationSmokeTest.cpp

@@ -2,6 +2,7 @@
 /// @brief Collision-guided packing, DigiCGP: gravity, taps, support-based
 /// tipping, slides and the moves and turns that the contacts steer (docs/engine.md).
 #include "packing/Models.h"
+#include "packing/Descent.h"
 #include "packing/Moves.h"
 #include "packing/Support.h"
 
@@ -64,29 +65,19 @@ void CgpModel::turn(TurnContext& ctx) const
         turnAlong(ctx, torqueOf(below));
     }
 
-    // 4. A slide trial: gravity's sideways part, which the contact forces lack where they
-    //    balance (a pellet on a shallow slope).
+    // 4. The descent: gravity projected onto the motions the contacts allow (below and to
+    //    the four sides), so that a pellet rolls down a slope, along a wall or a groove,
+    //    and stops where its contacts cradle it.
+    side.clear();
+    if (descend(ctx, below, side)) return;
+
+    // 5. A slide trial: gravity's sideways part where the digitised contacts balance it
+    //    (a flat face on a shallow slope).
     const int reach = std::max(1, int(std::lround(cgp.slideReach / h)));
     if (rng.chance(cgp.slideProbability) && slideTrial(ctx, rng.below(8), reach)) return;
 
-    // 5. The guided move: the net force of the contacts below (each along the line from
-    //    the contact to the COM), divided by its largest component, gives each axis the
-    //    chance of a unit move; one step of them, the vertical one first. The contacts of
-    //    the blocked sideways moves (walls, tubes, neighbours) turn the pellet.
-    Vec3d force = Vec3d::Zero();
-    for (const Contact& c : below) {
-        const double len = c.offset.norm();
-        if (len > 0) force -= c.offset / len;
-    }
-    const double largest = force.cwiseAbs().maxCoeff();
-    if (largest == 0) return;
-    side.clear();
-    static constexpr int ORDER[3] = {2, 0, 1};
-    for (int v = 0; v < n; ++v)
-        for (int axis : ORDER) {
-            const double p = force[axis] / largest;
-            if (rng.uniform() < std::abs(p)) moveWithRebound(ctx, axis, p > 0 ? 1 : -1, axis == 2 ? nullptr : &side);
-        }
+    // 6. The contacts to the sides (walls, tubes, neighbours) turn the pellet about its
+    //    COM along their torque, so that it comes to lie flush.
     turnAlong(ctx, torqueOf(side));
 }
 

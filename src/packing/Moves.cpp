@@ -78,7 +78,7 @@ void vibrationTap(TurnContext& ctx)
     // odds that keep its mean (a fixed rounding would make 0.75 and 1 mm the same tap at
     // 0.5 mm voxels).
     const double av = params.cgp.tapAmplitude / ctx.voxelSize();
-    const int a = int(std::floor(av)) + (rng.uniform() < av - std::floor(av) ? 1 : 0);
+    const int a = rng.roundAtRandom(av);
     // Lift.
     const int up = ctx.moveAlongZ(+1, a, [&] { return rng.chance(params.reboundProbability); });
     // Shift along the lattice line nearest to a random horizontal direction.

@@ -36,6 +36,12 @@ double StepRandom::uniform()
     return double(mOut[mNext++]) * (1.0 / 4294967296.0);
 }
 
+int32_t StepRandom::roundAtRandom(double x)
+{
+    const double f = std::floor(x);
+    return int32_t(f) + (uniform() < x - f ? 1 : 0);
+}
+
 uint32_t StepRandom::below(uint32_t n)
 {
     const uint32_t v = uint32_t(uniform() * double(n));

@@ -151,9 +151,13 @@ int EngineTurn::moveAlongZ(int sign, int n, const std::function<bool()>& attempt
 bool EngineTurn::tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, int maxRise, Vec3d* blocker)
 {
     // The COM turns about the pivot: new COM = pivot + R (COM - pivot), COM at the origin.
+    // It is rounded to a neighbouring voxel centre at random, each component with the odds
+    // that keep its mean, so that a pellet rolling over a contact moves, on average, along
+    // the true circle (rounded to the nearest centre, a short roll is no move at all, or
+    // a move straight down where the path goes down and sideways).
     const Eigen::AngleAxisd turn(angle, axis);
     const Vec3d com = pivot - turn * pivot;
-    const Ijk d{int32_t(std::lround(com.x())), int32_t(std::lround(com.y())), int32_t(std::lround(com.z()))};
+    const Ijk d{mRng.roundAtRandom(com.x()), mRng.roundAtRandom(com.y()), mRng.roundAtRandom(com.z())};
     if (d.k > maxRise) return false;
     ++mP.rotationsTried;
     const Quatd q = (turn * mP.rotation).normalized();
@@ -191,6 +195,9 @@ bool EngineTurn::tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, 
         if (blocker) *blocker = Vec3d(first.i - from.i, first.j - from.j, first.k - from.k);
         return false;
     }
+    // A turn that leaves the pellet on the very voxels it holds (any turn of a sphere about
+    // its centre, a short turn of another shape) is no move on the lattice.
+    if (d.i == 0 && d.j == 0 && d.k == 0 && mP.scratch == cur) return false;
     std::swap(mP.solid, mP.scratch);
     mP.rotated = true;
     mP.rotation = q;
@@ -199,16 +206,38 @@ bool EngineTurn::tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, 
     return true;
 }
 
-void EngineTurn::contactsBelow(std::vector<Contact>& out)
+bool EngineTurn::tryTranslate(const Ijk& d)
+{
+    if (d.i == 0 && d.j == 0 && d.k == 0) return false;
+    const Ijk to{mP.anchor.i + d.i, mP.anchor.j + d.j, mP.anchor.k + d.k};
+    const VoxelSet& cur = current();
+    if (knownBlocker([&](const Ijk& b) { return setContains(cur, to, b.i, b.j, b.k); })) return false;
+    Ijk first{};
+    const bool free = probeDifference(mOcc, cur, to, &cur, mP.anchor, selfOrNull(), mSt.anchor, [&](int32_t i, int32_t j, int32_t k) {
+        first = Ijk{i, j, k};
+        return false;
+    });
+    if (!free) {
+        noteBlocker(first);
+        return false;
+    }
+    mP.anchor = to;
+    return true;
+}
+
+void EngineTurn::contactsOf(int axis, int sign, std::vector<Contact>& out)
 {
     out.clear();
     const Ijk a = mP.anchor;
     const VoxelSet& cur = current();
-    const Vec3d up(0, 0, 1);
-    probeVerticalMove(mOcc, cur, a, -1, selfOrNull(), mSt.anchor, [&](int32_t i, int32_t j, int32_t k) {
-        out.push_back({Vec3d(i - a.i, j - a.j, k - a.k), up});
+    Vec3d normal = Vec3d::Zero();
+    normal[axis] = -double(sign);
+    auto hit = [&](int32_t i, int32_t j, int32_t k) {
+        out.push_back({Vec3d(i - a.i, j - a.j, k - a.k), normal});
         return true;
-    });
+    };
+    if (axis == 2) probeVerticalMove(mOcc, cur, a, sign, selfOrNull(), mSt.anchor, hit);
+    else probeDifference(mOcc, cur, offsetIjk(a, axis, sign), &cur, a, selfOrNull(), mSt.anchor, hit);
 }
 
 void EngineTurn::noteBlocker(const Ijk& b)

@@ -30,7 +30,8 @@ public:
     bool tryMove(int axis, int sign, std::vector<Contact>* contacts) override;
     int moveAlongZ(int sign, int n, const std::function<bool()>& attempt) override;
     bool tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot, int maxRise, Vec3d* blocker) override;
-    void contactsBelow(std::vector<Contact>& out) override;
+    bool tryTranslate(const Ijk& d) override;
+    void contactsOf(int axis, int sign, std::vector<Contact>& out) override;
 
 private:
     const VoxelSet& current() const { return mP.rotated ? mP.solid : mSt.solid; }

@@ -157,6 +157,30 @@ void Sphere::insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double
     runsFromIntervals(out, t0, dt, n, runs);
 }
 
+namespace {
+
+/// A sphere's columns, sampled along world z through the world-frame points of the lattice.
+class SphereColumns final : public LatticeColumns {
+public:
+    SphereColumns(const Sphere& s, const PosedLattice& l) : mSphere(s), mLattice(l) {}
+    void insideRuns(int32_t a, int32_t b, std::vector<Span>& runs) override
+    {
+        mSphere.insideRuns(Vec3d(mLattice.x(a), mLattice.y(b), mLattice.z(mLattice.c0)), Vec3d::UnitZ(), 0.0, mLattice.h,
+                           mLattice.n, runs);
+    }
+
+private:
+    const Sphere& mSphere;
+    PosedLattice mLattice;
+};
+
+} // namespace
+
+std::unique_ptr<LatticeColumns> Sphere::latticeColumns(const PosedLattice& lattice) const
+{
+    return std::make_unique<SphereColumns>(*this, lattice);
+}
+
 // ---------------------------------------------------------------------------------------
 // Cylinder family
 

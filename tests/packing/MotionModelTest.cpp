@@ -63,10 +63,24 @@ public:
         if (blocker) *blocker = mRotationBlocker;
         return false;
     }
-    void contactsBelow(std::vector<Contact>& out) override
+    bool tryTranslate(const Ijk& d) override
+    {
+        const Cell next{std::get<0>(mAt) + d.i, std::get<1>(mAt) + d.j, std::get<2>(mAt) + d.k};
+        ++mTrials;
+        if (mBlocked.count(next)) return false;
+        mAt = next;
+        mPath.push_back(mAt);
+        return true;
+    }
+    void contactsOf(int axis, int sign, std::vector<Contact>& out) override
     {
         out.clear();
-        if (mBlocked.count({std::get<0>(mAt), std::get<1>(mAt), std::get<2>(mAt) - 1})) out.push_back({Vec3d(0, 0, -1), Vec3d::UnitZ()});
+        Cell next = mAt;
+        (axis == 0 ? std::get<0>(next) : axis == 1 ? std::get<1>(next) : std::get<2>(next)) += sign;
+        if (!mBlocked.count(next)) return;
+        Vec3d n = Vec3d::Zero();
+        n[axis] = -sign;
+        out.push_back({-n, n});
     }
 
     PackParams& mutableParams() { return mParams; }

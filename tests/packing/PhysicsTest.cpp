@@ -303,3 +303,90 @@ TEST(CgpPhysicsTest, PelletTipsOffASupportThatDoesNotHoldItsCentreOfMass)
     EXPECT_LT(pelletOnPillarTilt(0.0), 1.0);
     EXPECT_GT(pelletOnPillarTilt(2.0), 45.0);
 }
+
+namespace {
+
+/// Two or more spheres of 6 mm at the given centres in a column of 30 mm, packed with cgp
+/// without taps or slides (gravity, tipping and the descent alone), 0.3 mm voxels.
+PackResult spheresAt(const std::vector<Vec3d>& centres, double reboundProbability = 0.0, double column = 30.0)
+{
+    Bed bed = singlePelletBed(std::make_shared<Sphere>(6.0), std::make_shared<Column>(column, 40.0, 0.6, 0.6), 0.3);
+    bed.population.kinds[0].count = long(centres.size());
+    bed.population.totalCount = long(centres.size());
+    bed.packing.reboundProbability = reboundProbability;
+    bed.packing.cgp.tapProbability = 0.0;
+    bed.packing.cgp.slideProbability = 0.0;
+    bed.packing.settleSteps = 150;
+    PackOptions opt;
+    for (const Vec3d& c : centres) {
+        StartPellet sp;
+        sp.pose.com = c;
+        opt.startPellets.push_back(sp);
+    }
+    PackResult res = packBed(bed, opt);
+    EXPECT_EQ(res.stopped, StopReason::Complete);
+    EXPECT_EQ(res.startLifted, 0);
+    return res;
+}
+
+} // namespace
+
+TEST(CgpPhysicsTest, SphereOnTopOfASphereRollsOffOntoTheFloor)
+{
+    // The upper sphere's centre 1.2 mm off the lower one's axis (11.5 degrees): a rigid
+    // sphere rolls off. The lattice must not hold it on the flat top terrace of the
+    // digitised sphere below, nor end the turn with a roll rounded to no move.
+    const PackResult res = spheresAt({Vec3d(0.15, 0.15, 3.15), Vec3d(1.35, 0.15, 3.15 + 5.9 + 0.3)});
+    const Vec3d top = res.pellets.at(1).pose.com;
+    EXPECT_LT(top.z(), 3.0 + 0.6) << "still on the lower sphere at (" << top.transpose() << ")";
+}
+
+TEST(CgpPhysicsTest, SphereHangingOnASphereAtTheWallRollsDownAlongTheWall)
+{
+    // The lower sphere touches the wall; the upper one touches the wall and rests on the
+    // lower one's side (its centre 3 mm from the lower one's, across). Rolling straight
+    // away from its support would push it into the wall: it must go down along the wall.
+    const double rho = 15.0 - 3.0 - 0.3, half = std::asin(3.0 / (2 * rho));
+    const Vec3d a(rho, 0.0, 3.2), b(rho * std::cos(2 * half), rho * std::sin(2 * half), 3.2 + std::sqrt(36.0 - 9.0) + 0.3);
+    const PackResult res = spheresAt({a, b});
+    const Vec3d top = res.pellets.at(1).pose.com;
+    EXPECT_LT(top.z(), 3.0 + 0.6) << "hangs at (" << top.transpose() << ")";
+}
+
+TEST(CgpPhysicsTest, SphereInAPocketOfThreeStays)
+{
+    // Three spheres on the floor of a column just wide enough for them (each touches the
+    // wall and the other two), a fourth in their pocket: cradled, it stays. (On a flat
+    // floor a digitised sphere stands on one voxel and rolls off to a random side, so the
+    // three are kept in place by the wall.)
+    std::vector<Vec3d> c;
+    const double rc = 6.0 / std::sqrt(3.0) + 0.05;
+    for (int k = 0; k < 3; ++k) {
+        const double t = 2 * M_PI * k / 3;
+        c.push_back(Vec3d(rc * std::cos(t), rc * std::sin(t), 3.15));
+    }
+    const double zTop = 3.15 + std::sqrt(36.0 - rc * rc) + 0.3;
+    c.push_back(Vec3d(0.0, 0.0, zTop));
+    const PackResult res = spheresAt(c, 0.4, 2 * (rc + 3.0) + 0.3);
+    const Vec3d top = res.pellets.at(3).pose.com;
+    EXPECT_LT(std::hypot(top.x(), top.y()), 0.5) << "left the pocket: (" << top.transpose() << ")";
+    EXPECT_GT(top.z(), zTop - 1.0);
+}
+
+TEST(CgpPhysicsTest, TurningASphereAboutItsCentreIsNoMove)
+{
+    // Every tap turns the pellet in the air, and without support tipping or pivots every
+    // turn is about the centre: a sphere's leave it on the same voxels, so none counts as
+    // done (and none ends a turn that could have moved it). A cylinder's do.
+    for (const ShapePtr& shape : std::vector<ShapePtr>{std::make_shared<Sphere>(6.0), std::make_shared<Cylinder>(6.0, 6.0)}) {
+        Bed bed = singlePelletBed(shape, std::make_shared<Column>(30.0, 30.0, 0.6, 0.6), 0.3);
+        bed.packing.cgp.tapProbability = 1.0;
+        bed.packing.cgp.tipping = CgpTipping::Torque;
+        bed.packing.cgp.pivots = false;
+        const PackResult res = packBed(bed);
+        ASSERT_EQ(res.stopped, StopReason::Complete);
+        EXPECT_GT(res.rotationsTried, 0) << shape->kind();
+        if (shape->kind() == "sphere") EXPECT_EQ(res.rotationsDone, 0);
+        else EXPECT_GT(res.rotationsDone, 0) << shape->kind();
+    }
+}

@@ -114,3 +114,19 @@ TEST(Random, UnitVectorsAndRotationsAreUniformOnTheSphere)
     EXPECT_NEAR(az / N, 0.0, 0.01);
     EXPECT_NEAR(az2 / N, 1.0 / 3.0, 0.005);
 }
+
+TEST(Random, RoundAtRandomKeepsTheMean)
+{
+    StepRandom rng(3, 1, 0);
+    for (double x : {-2.7, -0.25, 0.0, 0.4, 3.0, 5.9}) {
+        double sum = 0;
+        const int n = 20000;
+        for (int k = 0; k < n; ++k) {
+            const int32_t r = rng.roundAtRandom(x);
+            ASSERT_TRUE(r == int32_t(std::floor(x)) || r == int32_t(std::floor(x)) + 1) << x << " -> " << r;
+            sum += r;
+        }
+        EXPECT_NEAR(sum / n, x, 0.02) << x;
+        if (x == std::floor(x)) EXPECT_EQ(rng.roundAtRandom(x), int32_t(x));
+    }
+}

@@ -78,9 +78,20 @@ public:
     virtual bool tryRotate(const Vec3d& axis, double angle, const Vec3d& pivot = Vec3d::Zero(),
                            int maxRise = ANY_RISE, Vec3d* blocker = nullptr) = 0;
 
+    /// Try moving the pellet by @a d voxels at once (a small displacement: each component a
+    /// few voxels at most), checked exactly against every other body.
+    /// @return true when carried out
+    virtual bool tryTranslate(const Ijk& d) = 0;
+
+    /// The collision points of a unit move along @a axis in direction @a sign from the
+    /// current pose, into @a out (cleared first; empty when that move is free); the move is
+    /// not carried out. Their normals are those of the face the move pushes against
+    /// (-sign along the axis).
+    virtual void contactsOf(int axis, int sign, std::vector<Contact>& out) = 0;
+
     /// The collision points of a gravity trial (one voxel down) from the current pose, into
     /// @a out (cleared first; empty when that trial is free). Their normals are +z.
-    virtual void contactsBelow(std::vector<Contact>& out) = 0;
+    void contactsBelow(std::vector<Contact>& out) { contactsOf(2, -1, out); }
 };
 
 class MotionModel {

@@ -24,6 +24,9 @@ public:
     uint32_t below(uint32_t n);
     /// @return true with probability p
     bool chance(double p) { return uniform() < p; }
+    /// @return @a x rounded down, or up with the odds x - floor(x), so that its mean is x
+    ///         (one draw, always)
+    int32_t roundAtRandom(double x);
     /// @return a uniformly distributed unit vector
     Vec3d unitVector();
     /// @return a uniformly distributed rotation (Shoemake's method)

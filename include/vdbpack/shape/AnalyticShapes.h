@@ -22,6 +22,10 @@ public:
     bool contains(const Vec3d& p) const override;
     void insideRuns(const Vec3d& origin, const Vec3d& dir, double t0, double dt, int n,
                     std::vector<Span>& runs) const override;
+    /// Samples the lattice in the world frame: a sphere's voxels do not depend on its
+    /// orientation, not even where a sample lies on the surface and rounding in a turned
+    /// frame would flip it, so that turning a sphere about its centre is exactly no move.
+    std::unique_ptr<LatticeColumns> latticeColumns(const PosedLattice& lattice) const override;
     double diameter() const { return mD; }
 
 private:
