@@ -1,5 +1,5 @@
-// pour.cpp - pour equilateral solid cylinders or rings into a cylindrical column with the
-// Bullet rigid-body library, every contact between convex pieces.
+// pour.cpp - pour equilateral solid cylinders, rings or spheres into a cylindrical column
+// with the Bullet rigid-body library, every contact between convex pieces.
 //
 // A reference harness for the structure of ring beds (docs/engine.md, "Rings"), not part
 // of vdbpack: the Blender harness (../shared/peers/blender/pack_bed.py) can make a ring
@@ -8,10 +8,12 @@
 // Here a ring is a compound of convex annular sectors and a solid cylinder one convex
 // prism, both with the same contact model (Bullet's convex-convex GJK/EPA with a margin
 // that the pieces are shrunk by, so that the effective surface is the true one with
-// edges rounded by the margin), so solid and ring beds compare like for like.
+// edges rounded by the margin), so solid and ring beds compare like for like. A sphere
+// (--shape sphere) is Bullet's exact sphere (btSphereShape), with a sphere's inertia.
 //
 //   tools/reference/bullet-pour/build.sh            (installs libbullet-dev, builds ./pour)
 //   pour --hole 6 --n 205 --seed 1 --out DIR
+//   pour --shape sphere --diameter 10 --column 50 --n 130 --seed 1 --out DIR
 //
 // Writes DIR/poses.csv (id,x_mm,y_mm,z_mm,qw,qx,qy,qz; body +z is the pellet axis, the
 // centre is the centre of mass) and DIR/meta.json (every setting, timings, the stop).
@@ -37,8 +39,13 @@ constexpr double MM_PER_UNIT = 10.0; // 1 unit = 10 mm: Bullet's tolerances suit
 constexpr double PI = 3.14159265358979323846;
 
 struct Args {
+    bool sphere = false;                               // --shape sphere (else a cylinder or ring)
     double diameter = 12.7, height = 12.7, hole = 0.0; // mm
     double column = 103.0;                             // inner diameter, mm
+    struct Tube {
+        double x, y, d; // mm: axis position and diameter of an internal tube (shell-side beds)
+    };
+    std::vector<Tube> tubes;
     int n = 180;
     unsigned seed = 1;
     std::string out;
@@ -55,7 +62,9 @@ struct Args {
     int batch = 5;                    // pellets released together
     double interval = 0.2;            // s between batches
     double releaseZ = 100.0, releaseJitter = 15.0; // mm, centre height of a released pellet
-    double releaseRadius = -1;        // mm, largest centre radius (default: column radius - 9.1 mm, the Blender harness's 42.4 mm)
+    double releaseGap = -1;           // mm: when >= 0, release the centre this far above the highest pellet top instead
+    double releaseRadius = -1;        // mm, largest centre radius (default: column radius - 9.1 mm, the Blender
+                                      // harness's 42.4 mm; a sphere: column radius - its radius - 0.5 mm)
     double settleMin = 1.0, settleFor = 0.5, settleMax = 4.0, settleTol = 0.1; // s, s, s, mm
     // Taps after the pour: the column (base and wall) moves up and down by tapAmplitude
     // (mm) in one sine period of 1 / tapFrequency, tapCount times, tapPause apart; the bed
@@ -68,10 +77,11 @@ struct Args {
 {
     std::fprintf(why.empty() ? stdout : stderr,
                  "%s%s%s"
-                 "usage: pour --out DIR [--hole MM] [--n N] [--seed S] [--diameter MM] [--height MM]\n"
+                 "usage: pour --out DIR [--shape cylinder|sphere] [--hole MM] [--n N] [--seed S] [--diameter MM] [--height MM]\n"
                  "            [--column MM] [--dt S] [--iterations N] [--friction F] [--restitution E]\n"
                  "            [--margin MM] [--segments N] [--sectors N] [--batch N] [--interval S]\n"
-                 "            [--settle-max S] [--settle-tol MM]\n"
+                 "            [--settle-max S] [--settle-tol MM] [--release-gap MM] [--release-jitter MM]\n"
+                 "            [--linear-damping D] [--angular-damping D] [--tube X,Y,D ...]\n"
                  "            [--taps N] [--tap-amplitude MM] [--tap-frequency HZ] [--tap-pause S]\n",
                  why.empty() ? "" : "pour: ", why.c_str(), why.empty() ? "" : "\n");
     std::exit(why.empty() ? 0 : 2);
@@ -102,6 +112,11 @@ Args parse(int argc, char** argv)
             return int(x);
         };
         if (k == "--out") a.out = v;
+        else if (k == "--shape") {
+            const std::string shape = v;
+            if (shape != "cylinder" && shape != "sphere") usage("--shape must be cylinder or sphere, got " + shape);
+            a.sphere = shape == "sphere";
+        }
         else if (k == "--hole") a.hole = number(k.c_str(), v);
         else if (k == "--n") a.n = count(number(k.c_str(), v), 1);
         else if (k == "--seed") a.seed = unsigned(count(number(k.c_str(), v), 0));
@@ -118,6 +133,17 @@ Args parse(int argc, char** argv)
         else if (k == "--batch") a.batch = count(number(k.c_str(), v), 1);
         else if (k == "--interval") a.interval = positive(number(k.c_str(), v));
         else if (k == "--settle-max") a.settleMax = positive(number(k.c_str(), v));
+        else if (k == "--tube") {
+            double x, y, d;
+            char tail;
+            if (std::sscanf(v, "%lf,%lf,%lf%c", &x, &y, &d, &tail) != 3 || !(d > 0))
+                usage("--tube takes X,Y,D in mm (D > 0), got " + std::string(v));
+            a.tubes.push_back({x, y, d});
+        }
+        else if (k == "--release-gap") a.releaseGap = number(k.c_str(), v);
+        else if (k == "--release-jitter") a.releaseJitter = number(k.c_str(), v);
+        else if (k == "--linear-damping") a.linDamping = number(k.c_str(), v);
+        else if (k == "--angular-damping") a.angDamping = number(k.c_str(), v);
         else if (k == "--settle-tol") a.settleTol = positive(number(k.c_str(), v));
         else if (k == "--taps") a.tapCount = count(number(k.c_str(), v), 0);
         else if (k == "--tap-amplitude") a.tapAmplitude = positive(number(k.c_str(), v));
@@ -133,7 +159,9 @@ Args parse(int argc, char** argv)
         usage("--hole must be >= 0 and leave a wall thicker than twice the margin, got " + std::to_string(a.hole));
     if (a.friction < 0 || a.restitution < 0 || a.restitution > 1) usage("--friction must be >= 0 and --restitution in [0, 1]");
     if (a.segments % a.sectors != 0) usage("--segments must be a multiple of --sectors");
-    if (a.releaseRadius < 0) a.releaseRadius = a.column / 2 - 9.1;
+    if (a.sphere && a.hole != 0) usage("--hole does not apply to --shape sphere");
+    if (a.releaseRadius < 0) a.releaseRadius = a.sphere ? a.column / 2 - a.diameter / 2 - 0.5 : a.column / 2 - 9.1;
+    if (a.releaseRadius <= 0) usage("the column is too narrow for the pellet: --column must exceed the pellet's diameter");
     return a;
 }
 
@@ -185,7 +213,10 @@ int main(int argc, char** argv)
     // segments / sectors chords and one inner chord: the hole is a sectors-gon).
     const double ro = a.diameter / 2, ri = a.hole / 2, h = a.height;
     btCollisionShape* pelletShape = nullptr;
-    if (a.hole == 0) {
+    if (a.sphere) {
+        pelletShape = new btSphereShape(btScalar(ro * s)); // exact: Bullet's whole sphere is its margin
+        shapes.emplace_back(pelletShape);
+    } else if (a.hole == 0) {
         std::vector<btVector3> poly;
         const double rv = equalAreaRadius(ro, a.segments);
         for (int k = 0; k < a.segments; ++k) {
@@ -217,11 +248,12 @@ int main(int argc, char** argv)
         pelletShape = compound;
     }
     // Mass and inertia of the true pellet (the pieces' shapes only carry the contacts).
-    const double volume = PI * (ro * ro - ri * ri) * h; // mm^3
-    const double mass = a.density * volume;             // g
+    const double volume = a.sphere ? 4.0 / 3.0 * PI * ro * ro * ro : PI * (ro * ro - ri * ri) * h; // mm^3
+    const double mass = a.density * volume;                                                        // g
     const double rr = (ro * ro + ri * ri) * s * s;
-    const btVector3 inertia(btScalar(mass * (3 * rr + h * h * s * s) / 12), btScalar(mass * (3 * rr + h * h * s * s) / 12),
-                            btScalar(mass * rr / 2));
+    const btVector3 inertia = a.sphere ? btVector3(1, 1, 1) * btScalar(0.4 * mass * ro * ro * s * s)
+                                       : btVector3(btScalar(mass * (3 * rr + h * h * s * s) / 12),
+                                                   btScalar(mass * (3 * rr + h * h * s * s) / 12), btScalar(mass * rr / 2));
 
     // The world.
     btDefaultCollisionConfiguration config;
@@ -260,6 +292,15 @@ int main(int argc, char** argv)
             column->addChildShape(w, wall);
         }
     }
+    // Internal tubes (shell-side beds): convex cylinders standing on the base, as high as the wall.
+    for (const Args::Tube& t : a.tubes) {
+        auto* tube = new btCylinderShapeZ(btVector3(btScalar(t.d / 2 * s), btScalar(t.d / 2 * s), btScalar(wallH / 2 * s)));
+        shapes.emplace_back(tube);
+        btTransform w;
+        w.setIdentity();
+        w.setOrigin(btVector3(btScalar(t.x * s), btScalar(t.y * s), btScalar(wallH / 2 * s)));
+        column->addChildShape(w, tube);
+    }
     btDefaultMotionState columnState;
     btRigidBody columnBody(btRigidBody::btRigidBodyConstructionInfo(0, &columnState, column));
     columnBody.setFriction(bodyFriction);
@@ -269,7 +310,7 @@ int main(int argc, char** argv)
     std::mt19937_64 rng(a.seed);
     std::uniform_real_distribution<double> uni(0.0, 1.0);
     std::normal_distribution<double> gauss(0.0, 1.0);
-    const double rBound = std::hypot(ro, h / 2); // mm
+    const double rBound = a.sphere ? ro : std::hypot(ro, h / 2); // mm
     std::vector<std::unique_ptr<btRigidBody>> bodies;
     std::vector<std::unique_ptr<btDefaultMotionState>> states;
     int released = 0, placementRetries = 0;
@@ -280,9 +321,17 @@ int main(int argc, char** argv)
         btVector3 p;
         for (int attempt = 0;; ++attempt) {
             const double r = a.releaseRadius * std::sqrt(uni(rng)), phi = 2 * PI * uni(rng);
-            const double z = a.releaseZ + a.releaseJitter * uni(rng) + (attempt / 50) * 2 * rBound;
+            double base = a.releaseZ;
+            if (a.releaseGap >= 0) {
+                base = rBound + a.releaseGap;
+                for (const auto& b : bodies)
+                    base = std::max(base, double(b->getWorldTransform().getOrigin().z()) * MM_PER_UNIT + 2 * rBound + a.releaseGap);
+            }
+            const double z = base + a.releaseJitter * uni(rng) + (attempt / 50) * 2 * rBound;
             p = btVector3(btScalar(r * std::cos(phi)), btScalar(r * std::sin(phi)), btScalar(z));
             bool clear = true;
+            for (const Args::Tube& t : a.tubes)
+                if (std::hypot(p.x() - t.x, p.y() - t.y) < t.d / 2 + rBound + 0.5) clear = false;
             for (const auto& b : bodies) {
                 const btVector3 q = b->getWorldTransform().getOrigin() * btScalar(MM_PER_UNIT);
                 if ((q - p).length() < 2 * rBound + 0.5) {
@@ -332,7 +381,8 @@ int main(int argc, char** argv)
     };
 
     // Run: a batch every interval; after the last one, stop when no point of any pellet has
-    // moved more than settleTol over the last settleFor (tested from settleMin on), or at settleMax.
+    // moved more than settleTol over the last settleFor (tested from settleMin on), or at settleMax
+    // (a sphere's centre: its spin changes nothing of the bed).
     const int stepsPerFrame = std::max(1, int(std::lround((1.0 / 60.0) / a.dt)));
     const int framesFor = int(std::lround(a.settleFor * 60));
     double time = 0, lastRelease = 0;
@@ -376,7 +426,7 @@ int main(int argc, char** argv)
                     const btTransform& x1 = now[i];
                     const double d = (x1.getOrigin() - x0.getOrigin()).length() * MM_PER_UNIT;
                     const double ang = x1.getRotation().angleShortestPath(x0.getRotation());
-                    moved = std::max(moved, d + ang * rBound);
+                    moved = std::max(moved, d + (a.sphere ? 0.0 : ang * rBound)); // a sphere's spin moves no surface
                 }
                 if (moved <= a.settleTol) return std::string("settled");
             }
@@ -409,10 +459,15 @@ int main(int argc, char** argv)
     for (const auto& b : bodies) top = std::max(top, double(b->getWorldTransform().getOrigin().z()) * MM_PER_UNIT);
     std::ofstream meta(a.out + "/meta.json");
     meta << "{\n  \"tool\": \"tools/reference/bullet-pour (Bullet " << BT_BULLET_VERSION << ")\",\n"
-         << "  \"pellet\": {\"diameter_mm\": " << a.diameter << ", \"height_mm\": " << a.height << ", \"hole_mm\": " << a.hole
-         << ", \"contact\": \"" << (a.hole > 0 ? "compound of convex annular sectors" : "convex prism") << "\", \"sectors\": "
-         << (a.hole > 0 ? a.sectors : 1) << ", \"segments\": " << a.segments << ", \"edge_rounding_mm\": " << a.margin << "},\n"
-         << "  \"column_inner_diameter_mm\": " << a.column << ", \"wall_segments\": " << a.wallSegments << ",\n"
+         << "  \"pellet\": {\"shape\": \"" << (a.sphere ? "sphere" : a.hole > 0 ? "ring" : "cylinder") << "\", \"diameter_mm\": "
+         << a.diameter << ", \"height_mm\": " << (a.sphere ? a.diameter : a.height) << ", \"hole_mm\": " << a.hole
+         << ", \"contact\": \"" << (a.sphere ? "sphere" : a.hole > 0 ? "compound of convex annular sectors" : "convex prism")
+         << "\", \"sectors\": "
+         << (a.hole > 0 ? a.sectors : 1) << ", \"segments\": " << a.segments << ", \"edge_rounding_mm\": " << (a.sphere ? 0.0 : a.margin) << "},\n"
+         << "  \"column_inner_diameter_mm\": " << a.column << ", \"wall_segments\": " << a.wallSegments << ", \"tubes\": [";
+    for (size_t k = 0; k < a.tubes.size(); ++k)
+        meta << (k ? ", " : "") << "{\"x\": " << a.tubes[k].x << ", \"y\": " << a.tubes[k].y << ", \"diameter\": " << a.tubes[k].d << "}";
+    meta << "],\n"
          << "  \"n\": " << a.n << ", \"seed\": " << a.seed << ", \"dt_s\": " << a.dt << ", \"iterations\": " << a.iterations
          << ",\n  \"friction\": " << a.friction << ", \"restitution\": " << a.restitution << ", \"linear_damping\": "
          << a.linDamping << ", \"angular_damping\": " << a.angDamping << ",\n"
