@@ -180,6 +180,14 @@ std::vector<Option> makeOptions()
         "rotations about the centre of mass only",
         [](const Bed& b) { Value v; v.text = b.packing.cgp.pivots ? "on" : "off"; return v; },
         [](Bed& b, const Value& v) { b.packing.cgp.pivots = v.text == "on"; }});
+    o.push_back({"packing", "translation", ValueType::Choice, "", Range::any(), {"descent", "guided"}, false,
+        "cgp: where the contacts move a pellet that cannot fall straight down: \"descent\" (along "
+        "gravity projected onto the motions its contacts, below and to the sides, allow: down a "
+        "slope, along a groove or a wall, not at all when they cradle it) or \"guided\" (the paper "
+        "read literally: along the net push of its contacts below, each axis with the chance of its "
+        "share, the vertical first, an upward move with rebound_probability)",
+        [](const Bed& b) { Value v; v.text = toString(b.packing.cgp.translation); return v; },
+        [](Bed& b, const Value& v) { b.packing.cgp.translation = v.text == "guided" ? CgpTranslation::Guided : CgpTranslation::Descent; }});
     o.push_back(modelField("packing", "slide_probability", "", Range::closed(0, 1),
         "cgp: the chance per turn without a tap or a tip, when the gravity trial is blocked, "
         "of a slide trial: sideways unit steps in one random direction (of 8), each followed by "

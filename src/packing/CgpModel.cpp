@@ -30,6 +30,27 @@ void turnAlong(TurnContext& ctx, const Vec3d& torque)
     rotateWithRetries(ctx, torque / tn, Vec3d::Zero(), angle, TurnContext::ANY_RISE);
 }
 
+/// The paper's guided move: the net force of the contacts below (each along the line from
+/// the contact to the COM), divided by its largest component, gives each axis the chance of
+/// a unit move, one step of them, the vertical one first (an upward one with p_r). The
+/// contacts of the sideways moves that are blocked are appended to @a side.
+void guidedMove(TurnContext& ctx, const std::vector<Contact>& below, std::vector<Contact>& side)
+{
+    Vec3d force = Vec3d::Zero();
+    for (const Contact& c : below) {
+        const double len = c.offset.norm();
+        if (len > 0) force -= c.offset / len;
+    }
+    const double largest = force.cwiseAbs().maxCoeff();
+    if (largest == 0) return;
+    static constexpr int ORDER[3] = {2, 0, 1};
+    for (int v = 0; v < ctx.stepVoxels(); ++v)
+        for (int axis : ORDER) {
+            const double p = force[axis] / largest;
+            if (ctx.random().uniform() < std::abs(p)) moveWithRebound(ctx, axis, p > 0 ? 1 : -1, axis == 2 ? nullptr : &side);
+        }
+}
+
 class CgpModel final : public MotionModel {
 public:
     void turn(TurnContext& ctx) const override;
@@ -67,14 +88,16 @@ void CgpModel::turn(TurnContext& ctx) const
 
     // 4. The descent: gravity projected onto the motions the contacts allow (below and to
     //    the four sides), so that a pellet rolls down a slope, along a wall or a groove,
-    //    and stops where its contacts cradle it.
+    //    and stops where its contacts cradle it. The paper read literally moves it along
+    //    the net push of its contacts below instead, after the slide (guidedMove()).
     side.clear();
-    if (descend(ctx, below, side)) return;
+    if (cgp.translation == CgpTranslation::Descent && descend(ctx, below, side)) return;
 
     // 5. A slide trial: gravity's sideways part where the digitised contacts balance it
     //    (a flat face on a shallow slope).
     const int reach = std::max(1, int(std::lround(cgp.slideReach / h)));
     if (rng.chance(cgp.slideProbability) && slideTrial(ctx, rng.below(8), reach)) return;
+    if (cgp.translation == CgpTranslation::Guided) guidedMove(ctx, below, side);
 
     // 6. The contacts to the sides (walls, tubes, neighbours) turn the pellet about its
     //    COM along their torque, so that it comes to lie flush.

@@ -9,6 +9,8 @@ namespace vdbpack {
 
 const char* toString(CgpTipping tipping) { return tipping == CgpTipping::Torque ? "torque" : "support"; }
 
+const char* toString(CgpTranslation translation) { return translation == CgpTranslation::Guided ? "guided" : "descent"; }
+
 double stepFall(const PackParams& params, double h) { return std::max(params.stepLength, h); }
 
 int stepVoxels(const PackParams& params, double h, int64_t step)

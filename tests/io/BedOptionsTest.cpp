@@ -169,6 +169,7 @@ TEST_F(BedOptionsTest, DefaultsAreApplied)
     EXPECT_EQ(bed.packing.cgp.tipping, p.cgp.tipping);
     EXPECT_EQ(bed.packing.cgp.tipMargin, p.cgp.tipMargin);
     EXPECT_EQ(bed.packing.cgp.pivots, p.cgp.pivots);
+    EXPECT_EQ(bed.packing.cgp.translation, p.cgp.translation);
     EXPECT_EQ(bed.packing.cgp.slideProbability, p.cgp.slideProbability);
     EXPECT_EQ(bed.packing.cgp.slideReach, p.cgp.slideReach);
     EXPECT_EQ(bed.packing.feedBlockLimit, p.feedBlockLimit);

@@ -36,6 +36,15 @@ enum class CgpTipping {
 /// @return "support" or "torque"
 const char* toString(CgpTipping tipping);
 
+/// Where cgp's contacts move a pellet that gravity alone cannot move straight down.
+enum class CgpTranslation {
+    Descent, ///< gravity projected onto the motions its contacts allow (physics)
+    Guided,  ///< the paper read literally: along the net push of its contacts below, an axis at a time
+};
+
+/// @return "descent" or "guided"
+const char* toString(CgpTranslation translation);
+
 /// Parameters of collision-guided packing, DigiCGP (docs/engine.md, "The cgp turn").
 struct CgpParams {
     double tapProbability = 0.8;          ///< chance per blocked turn of a tap
@@ -44,6 +53,7 @@ struct CgpParams {
     CgpTipping tipping = CgpTipping::Support;
     double tipMargin = 0.25;              ///< mm: the COM within this of the support's edge tips (edge rounding)
     bool pivots = true;                   ///< a blocked rotation is retried about the voxel that blocked it
+    CgpTranslation translation = CgpTranslation::Descent;
     double slideProbability = 1.0;        ///< chance per blocked turn without a tap or a tip of a slide trial
     double slideReach = 4.0;              ///< mm: the longest sideways path of a slide trial
 };
