@@ -20,7 +20,11 @@ TEST_F(BedFileTest, EveryShippedBedLoads)
         SCOPED_TRACE(p.string());
         const std::string text = readText(p);
         EXPECT_EQ(text.rfind("# ", 0), 0u) << "starts with a comment";
-        EXPECT_NE(text.substr(0, 1000).find("Caulkin et al. (2009)"), std::string::npos) << "names its source";
+        // Its source: a bed of the paper, or ours (the sphere beds of the physics comparison).
+        const std::string head = text.substr(0, 1000);
+        EXPECT_NE(head.find("# Source: "), std::string::npos) << "names its source";
+        EXPECT_TRUE(head.find("Caulkin et al. (2009)") != std::string::npos || head.find("data/reference/bullet") != std::string::npos)
+            << "the source is the paper or the rigid-body reference";
         Bed bed;
         ASSERT_NO_THROW(bed = loadBedFile(p.string()));
         EXPECT_EQ(bed.sourcePath, p.string());
@@ -298,7 +302,7 @@ TEST_F(BedFileTest, EffectiveParametersHaveEveryKey)
     for (const char* key : {"mode", "rebound_probability", "feed_rate", "orifice_ratio", "drop_height", "seed",
                             "step_length", "settle_steps", "settle_distance", "lock_depth", "max_steps",
                             "rotation_cap", "rotation_retries", "walk_rotation_probability", "tap_probability",
-                            "tap_amplitude", "tap_rotation_probability", "tipping", "tip_margin", "pivots",
+                            "tap_amplitude", "tap_rotation_probability", "tipping", "tip_margin", "pivots", "translation",
                             "slide_probability", "slide_reach", "feed_block_limit"}) {
         EXPECT_TRUE(j["packing"].contains(key)) << key;
     }

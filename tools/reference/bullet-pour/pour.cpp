@@ -49,6 +49,7 @@ struct Args {
     int n = 180;
     unsigned seed = 1;
     std::string out;
+    std::string from; // --from POSES.csv: settle this bed instead of pouring one
     double dt = 1.0 / 1200.0;         // s, one solver step (Blender harness: 60 fps x 20 substeps)
     int iterations = 30;              // solver iterations per step
     double friction = 0.5;            // effective pellet-pellet and pellet-wall (Bullet multiplies the two bodies')
@@ -81,7 +82,7 @@ struct Args {
                  "            [--column MM] [--dt S] [--iterations N] [--friction F] [--restitution E]\n"
                  "            [--margin MM] [--segments N] [--sectors N] [--batch N] [--interval S]\n"
                  "            [--settle-max S] [--settle-tol MM] [--release-gap MM] [--release-jitter MM]\n"
-                 "            [--linear-damping D] [--angular-damping D] [--tube X,Y,D ...]\n"
+                 "            [--linear-damping D] [--angular-damping D] [--tube X,Y,D ...] [--from POSES.csv]\n"
                  "            [--taps N] [--tap-amplitude MM] [--tap-frequency HZ] [--tap-pause S]\n",
                  why.empty() ? "" : "pour: ", why.c_str(), why.empty() ? "" : "\n");
     std::exit(why.empty() ? 0 : 2);
@@ -140,6 +141,7 @@ Args parse(int argc, char** argv)
                 usage("--tube takes X,Y,D in mm (D > 0), got " + std::string(v));
             a.tubes.push_back({x, y, d});
         }
+        else if (k == "--from") a.from = v;
         else if (k == "--release-gap") a.releaseGap = number(k.c_str(), v);
         else if (k == "--release-jitter") a.releaseJitter = number(k.c_str(), v);
         else if (k == "--linear-damping") a.linDamping = number(k.c_str(), v);
@@ -204,7 +206,7 @@ btConvexHullShape* prism(const std::vector<btVector3>& poly, double h, double ma
 
 int main(int argc, char** argv)
 {
-    const Args a = parse(argc, argv);
+    Args a = parse(argc, argv);
     const double s = 1.0 / MM_PER_UNIT;
     const auto t0 = std::chrono::steady_clock::now();
     std::vector<std::unique_ptr<btCollisionShape>> shapes;
@@ -317,6 +319,18 @@ int main(int argc, char** argv)
 
     // A released pellet: at rest, at a random place of the orifice and height, uniformly
     // random orientation, its bounding sphere clear of every other pellet's.
+    auto addBody = [&](const btVector3& p, const btQuaternion& q) {
+        btTransform t(q, p * btScalar(s));
+        states.emplace_back(new btDefaultMotionState(t));
+        btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), states.back().get(), pelletShape, inertia);
+        info.m_friction = bodyFriction;
+        info.m_restitution = bodyRestitution;
+        info.m_linearDamping = btScalar(a.linDamping);
+        info.m_angularDamping = btScalar(a.angDamping);
+        bodies.emplace_back(new btRigidBody(info));
+        bodies.back()->setActivationState(DISABLE_DEACTIVATION);
+        world.addRigidBody(bodies.back().get());
+    };
     auto release = [&]() {
         btVector3 p;
         for (int attempt = 0;; ++attempt) {
@@ -344,18 +358,55 @@ int main(int argc, char** argv)
         }
         btQuaternion q(btScalar(gauss(rng)), btScalar(gauss(rng)), btScalar(gauss(rng)), btScalar(gauss(rng)));
         q.normalize();
-        btTransform t(q, p * btScalar(s));
-        states.emplace_back(new btDefaultMotionState(t));
-        btRigidBody::btRigidBodyConstructionInfo info(btScalar(mass), states.back().get(), pelletShape, inertia);
-        info.m_friction = bodyFriction;
-        info.m_restitution = bodyRestitution;
-        info.m_linearDamping = btScalar(a.linDamping);
-        info.m_angularDamping = btScalar(a.angDamping);
-        bodies.emplace_back(new btRigidBody(info));
-        bodies.back()->setActivationState(DISABLE_DEACTIVATION);
-        world.addRigidBody(bodies.back().get());
+        addBody(p, q);
         ++released;
     };
+    // --from: the bed of a pose table (id,x_mm,y_mm,z_mm,qw,qx,qy,qz, then any columns; a
+    // vdbpack pellets.csv has id,kind,shape first), every pellet at rest where it is.
+    if (!a.from.empty()) {
+        std::ifstream in(a.from);
+        if (!in) {
+            std::fprintf(stderr, "pour: cannot read %s\n", a.from.c_str());
+            return 1;
+        }
+        std::string line;
+        std::getline(in, line);
+        std::vector<std::string> cols;
+        for (size_t b = 0, e; b <= line.size(); b = e + 1) {
+            e = line.find(',', b);
+            if (e == std::string::npos) e = line.size();
+            cols.push_back(line.substr(b, e - b));
+        }
+        int at[7];
+        const char* names[7] = {"x_mm", "y_mm", "z_mm", "qw", "qx", "qy", "qz"};
+        for (int c = 0; c < 7; ++c) {
+            at[c] = -1;
+            for (size_t k = 0; k < cols.size(); ++k)
+                if (cols[k] == names[c]) at[c] = int(k);
+            if (at[c] < 0) {
+                std::fprintf(stderr, "pour: %s: no column %s in the header\n", a.from.c_str(), names[c]);
+                return 1;
+            }
+        }
+        for (int row = 2; std::getline(in, line); ++row) {
+            if (line.empty()) continue;
+            std::vector<double> v;
+            for (size_t b = 0, e; b <= line.size(); b = e + 1) {
+                e = line.find(',', b);
+                if (e == std::string::npos) e = line.size();
+                v.push_back(std::atof(line.substr(b, e - b).c_str()));
+            }
+            if (v.size() < cols.size()) {
+                std::fprintf(stderr, "pour: %s:%d: %zu fields, the header has %zu\n", a.from.c_str(), row, v.size(), cols.size());
+                return 1;
+            }
+            btQuaternion q(btScalar(v[size_t(at[4])]), btScalar(v[size_t(at[5])]), btScalar(v[size_t(at[6])]), btScalar(v[size_t(at[3])]));
+            q.normalize();
+            addBody(btVector3(btScalar(v[size_t(at[0])]), btScalar(v[size_t(at[1])]), btScalar(v[size_t(at[2])])), q);
+        }
+        a.n = int(bodies.size());
+        released = a.n;
+    }
 
     std::string cmd = "mkdir -p '" + a.out + "'";
     if (std::system(cmd.c_str()) != 0) {
@@ -468,7 +519,7 @@ int main(int argc, char** argv)
     for (size_t k = 0; k < a.tubes.size(); ++k)
         meta << (k ? ", " : "") << "{\"x\": " << a.tubes[k].x << ", \"y\": " << a.tubes[k].y << ", \"diameter\": " << a.tubes[k].d << "}";
     meta << "],\n"
-         << "  \"n\": " << a.n << ", \"seed\": " << a.seed << ", \"dt_s\": " << a.dt << ", \"iterations\": " << a.iterations
+         << "  \"from\": \"" << a.from << "\", \"n\": " << a.n << ", \"seed\": " << a.seed << ", \"dt_s\": " << a.dt << ", \"iterations\": " << a.iterations
          << ",\n  \"friction\": " << a.friction << ", \"restitution\": " << a.restitution << ", \"linear_damping\": "
          << a.linDamping << ", \"angular_damping\": " << a.angDamping << ",\n"
          << "  \"release\": {\"batch\": " << a.batch << ", \"interval_s\": " << a.interval << ", \"z_mm\": [" << a.releaseZ
