@@ -65,5 +65,24 @@ class StudyOffsets(unittest.TestCase):
         self.assertEqual(validate.study_offsets(main, {}), [])
 
 
+
+class AgainstPhysics(unittest.TestCase):
+    @staticmethod
+    def run_of(values, step=0.1):
+        return {"radial": [{"wall_distance_dpv": step * (i + 0.5), "voidage": v} for i, v in enumerate(values)]}
+
+    def test_radial_rms_over_the_compared_range(self):
+        # Rings at 0.05, 0.15, ... 3.95 d_pv: the first (the wall ring) and those beyond 3 d_pv
+        # are left out; in between ours is 0.03 above the rigid body's mean everywhere.
+        rigid = [self.run_of([0.9] + [0.40] * 29 + [0.9] * 10), self.run_of([0.9] + [0.44] * 29 + [0.9] * 10)]
+        ours = [self.run_of([0.1] + [0.45] * 29 + [0.1] * 10)]
+        self.assertAlmostEqual(validate.radial_rms(ours, rigid), 0.03, places=12)
+        self.assertAlmostEqual(validate.radial_rms(rigid, rigid), 0.0, places=12)
+
+    def test_shown_path_is_relative_inside_the_repository(self):
+        self.assertEqual(validate.shown_path(validate.REPO / "build" / "validation" / "index.json"),
+                         "build/validation/index.json")
+        self.assertEqual(validate.shown_path("/elsewhere/index.json"), "/elsewhere/index.json")
+
 if __name__ == "__main__":
     unittest.main()

@@ -6,6 +6,7 @@ Usage:
                     [--resolution MM] [--jobs J] [--work DIR] [--output FILE] [--reuse]
                     [--vdbpack PATH] [--set SECTION.KEY=VALUE ...]
                     [--resolution-study [--study-beds hc1,ca3] [--study-sizes 0.4,0.3,0.2]]
+                    [--physics [--physics-fine spheres-dd5,hc1]]
 
 Each run is `vdbpack pack BED -o WORK/<res>/<bed>/<mode>/seed-<S> --seed S --threads 1
 --mode M -q --no-report grid.voxel_size=<res> [adaptations] [--set values]`, seeds 1..N,
@@ -24,8 +25,13 @@ The report is regenerated from WORK/index.json, which lists the runs of each sec
     invocations are kept when those used the same --set values, else dropped from the
     report (the run folders stay); each table says which voxel size its runs used.
   - study: per bed and voxel size the resolution-study runs, kept the same way.
---resolution-study alone runs the study only (the main sections stay as they were); with
-an explicit --beds it runs both. A run whose folder was later overwritten by a different
+  - physics: per bed and voxel size the runs of the comparison against physics (--physics):
+    every bed of PHYSICS at its coarse voxel size (20-25 voxels per d_pv, as users run), and
+    the --physics-fine beds also at half that size; cgp only. Each run's pellets.csv is
+    measured again as a pose table at 0.2 mm (`vdbpack analyze --poses`), as the rigid-body
+    beds of data/reference/bullet are, so that both are measured alike.
+--resolution-study or --physics alone runs that part only (the main sections stay as they
+were); with an explicit --beds it runs both. A run whose folder was later overwritten by a different
 command is left out of the report with a note. --reuse skips runs whose run.json and
 summary.json exist, whose run.json command_line is the same command and whose bed.toml
 is the same bed file (a rebuilt vdbpack is not detected).
@@ -52,7 +58,8 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parent.parent
 HC_BEDS = ["hc1", "hc2", "hc3", "hc4", "hc5"]
 SHELL_BEDS = ["ca3", "ca4", "ta1", "ta2", "oa1", "oa2"]
-GROUPS = {"hc": HC_BEDS, "shell": SHELL_BEDS, "all": HC_BEDS + SHELL_BEDS}
+SPHERE_BEDS = ["spheres-dd3", "spheres-dd5", "spheres-dd10"]
+GROUPS = {"hc": HC_BEDS, "shell": SHELL_BEDS, "spheres": SPHERE_BEDS, "all": HC_BEDS + SHELL_BEDS + SPHERE_BEDS}
 MODES = ["cgp", "walk"]
 # The bed cgp's one free knob is fitted on (tools/calibrate.py, docs/calibration.md); the
 # others are predictions. HC5 stays out of the fit and the mean: its measured value does
@@ -70,6 +77,20 @@ RIGID_BODY = [("HC1_n180_s1", "hc1", "convex hull"), ("HC1mesh_n180_s1", "hc1", 
 # The like-for-like physics reference of every bed's structure, solid and ring alike.
 RIGID_BODY_CLEAN = {"hc1": ["HC1_n180_s1", "HC1_n180_s2", "HC1_n180_s3"], "hc2": ["HC2_n180_s1", "HC2_n180_s2"],
                     "hc3": ["HC3_n190_s1", "HC3_n190_s2"], "hc4": ["HC4_n205_s1", "HC4_n205_s2", "HC4_n205_s3"]}
+# The comparison against physics: per bed, its coarse voxel size (about 20-25 voxels per
+# d_pv, the resolution users run) and the clean rigid-body pours of the same pellets in
+# data/reference/bullet (README there; friction 0.5, untapped). Every figure of both is
+# measured on the pose table voxelised at PHYSICS_H.
+PHYSICS = {
+    "spheres-dd3": (0.4, ["SPH3_n45_s1", "SPH3_n45_s2", "SPH3_n45_s3"]),
+    "spheres-dd5": (0.4, ["SPH5_n130_s1", "SPH5_n130_s2", "SPH5_n130_s3"]),
+    "spheres-dd10": (0.4, ["SPH10_n560_s1", "SPH10_n560_s2", "SPH10_n560_s3"]),
+    "hc1": (0.5, RIGID_BODY_CLEAN["hc1"]),
+    "hc4": (0.5, RIGID_BODY_CLEAN["hc4"]),
+    "ta1": (0.4, ["TA1_n400_s1", "TA1_n400_s2", "TA1_n400_s3"]),
+}
+PHYSICS_H = 0.2
+PHYSICS_RMS_RANGE = (0.1, 3.0)  # d_pv from the wall over which the radial profiles are compared
 COLOURS = {"cgp": "#1f77b4", "walk": "#d62728"}
 PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
 
@@ -144,6 +165,9 @@ def parse_args():
     p.add_argument("--resolution-study", action="store_true", help="run the resolution study")
     p.add_argument("--study-beds", default="hc1,ca3", help="beds of the study (default hc1,ca3)")
     p.add_argument("--study-sizes", default="0.4,0.3,0.2", help="voxel sizes of the study, mm")
+    p.add_argument("--physics", action="store_true", help="run the comparison against physics (PHYSICS beds)")
+    p.add_argument("--physics-fine", default="spheres-dd5,hc1",
+                   help="beds of the comparison also packed at half their coarse voxel size (default spheres-dd5,hc1; '' for none)")
     args = p.parse_args()
     if args.replicates < 1 or args.jobs < 1:
         die("--replicates and --jobs must be >= 1")
@@ -154,11 +178,15 @@ def parse_args():
             die(f"--set {s!r}: expected SECTION.KEY=VALUE")
         if s.startswith("grid.voxel_size="):
             die("--set grid.voxel_size: use --resolution (or --study-sizes)")
-    args.run_main = args.beds is not None or not args.resolution_study
+    args.run_main = args.beds is not None or not (args.resolution_study or args.physics)
     args.beds = parse_beds(args.beds or "hc")
     args.modes = csv_list(args.modes, MODES, "mode")
     args.study_beds = parse_beds(args.study_beds)
     args.study_sizes = parse_sizes(args.study_sizes)
+    args.physics_fine = [b for b in parse_beds(args.physics_fine)] if args.physics_fine else []
+    for b in args.physics_fine:
+        if b not in PHYSICS:
+            die(f"--physics-fine: {b} is not a bed of the comparison ({', '.join(PHYSICS)})")
     return args
 
 
@@ -488,17 +516,23 @@ def read_reference():
                                for k, v in r.items()} for r in rows}
 
 
-def summary_section(main, ref):
+def summary_section(main, ref, work, vdbpack):
     beds = [b for b in HC_BEDS if b in main]
     if not beds:
         return []
+    # The clean rigid-body pour of the same pellets (data/reference/bullet), measured alike.
+    rigid = {b: statistics.fmean(pose_analysis(REPO / "data" / "reference" / "bullet" / run / "poses.csv", b,
+                                               work / "rigid-body" / f"{PHYSICS_H:g}" / "bullet" / run,
+                                               vdbpack)["summary"]["bulk_voidage"] for run in RIGID_BODY_CLEAN[b])
+             for b in beds if b in RIGID_BODY_CLEAN}
     errors = {name: {} for name in ("cgp", "walk", "DigiCGP (paper)", "DigiPac (paper)")}
     rows = []
     for bed in beds:
         m = ref[bed]
         measured = m["measured_bulk_voidage"]
         role = FITTED.get(bed) or OUT_OF_MEAN.get(bed) or "prediction"
-        row = [bed.upper(), role, pm(measured, m["measured_stdev"])]
+        row = [bed.upper(), role, pm(measured, m["measured_stdev"]),
+               "–" if bed not in rigid else f"{rigid[bed]:.3f} ({fpct(pct(rigid[bed], measured))})"]
         for mode in MODES:
             mean, sd = bulk(main[bed].get(mode))
             errors[mode][bed] = pct(mean, measured)
@@ -516,10 +550,13 @@ def summary_section(main, ref):
     out = ["## Bulk voidage of the conventional beds", "",
            f"Ours {at}: mean ± sample stdev over the "
            "replicates (seeds); measured: mean ± stdev of the paper's five trials; paper "
-           "simulations at 0.2 mm; % error = (value - measured) / measured. cgp's one free knob "
+           "simulations at 0.2 mm; the clean rigid body: the untapped Bullet pours of the stated "
+           "pellets (data/reference/bullet/, their seed mean at 0.2 mm, and its difference from the "
+           "measured value), the physics the engine is compared with (section *Against physics*); "
+           "% error = (value - measured) / measured. cgp's one free knob "
            "was fitted on HC1 (its row is not a prediction); every other bed is a prediction. "
            "The means and targets are over " + ", ".join(b.upper() for b in MEAN_BEDS) + ".", ""]
-    out += table(["bed", "cgp", "measured", "ours cgp", "error", "ours walk", "error", "DigiCGP (paper)",
+    out += table(["bed", "cgp", "measured", "clean rigid body", "ours cgp", "error", "ours walk", "error", "DigiCGP (paper)",
                   "error", "DigiPac (paper)", "error"], rows)
     mae = {}
     for name, per_bed in errors.items():
@@ -694,6 +731,128 @@ def rigid_body_figures(work, h, vdbpack):
     return blender, clean
 
 
+def pose_analysis(poses, bed, folder, vdbpack):
+    """{"summary", "radial"} of `vdbpack analyze --poses POSES --bed BED --voxel-size PHYSICS_H`
+    into folder; an analysis newer than its pose table is reused."""
+    summary = folder / "summary.json"
+    if not summary.is_file() or summary.stat().st_mtime < poses.stat().st_mtime:
+        cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(bed_file(bed)), "--voxel-size", f"{PHYSICS_H:g}",
+               "-o", str(folder), "--no-report", "-q"]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            die(f"analysis of {poses} failed ({proc.returncode}):\n  {' '.join(cmd)}\n{proc.stderr.strip()}")
+    with open(folder / "radial.csv", newline="") as f:
+        radial = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return {"summary": json.loads(summary.read_text()), "radial": radial}
+
+
+PHYSICS_FIGURES = [  # (name, value from summary.json, digits)
+    ("bulk", lambda s: s["bulk_voidage"]),
+    ("wall 0.5 d_pv", lambda s: s["structure"]["wall_0_5_dpv_voidage"]),
+    ("core", lambda s: s["structure"]["core_voidage"]),
+    ("core coordination", lambda s: s["contacts"]["coordination_number_interior"]),
+]
+
+
+def radial_rms(ours, rigid):
+    """Root mean square of the difference of the mean radial profiles over PHYSICS_RMS_RANGE."""
+    xo, mo, _ = mean_profile(ours)
+    xr, mr, _ = mean_profile(rigid)
+    if len(xo) != len(xr):
+        die("the comparison against physics needs the same rings for both beds")
+    d = [(a - b) ** 2 for x, a, b in zip(xr, mo, mr) if PHYSICS_RMS_RANGE[0] <= x <= PHYSICS_RMS_RANGE[1]]
+    return math.sqrt(statistics.fmean(d)) if d else None
+
+
+def physics_section(physics, work, vdbpack, svg_dir, svgs):
+    beds = [b for b in PHYSICS if b in physics]
+    if not beds:
+        return []
+    rows, misses, plots = [], {"bulk": [], "wall": [], "core": [], "rms": [], "cn": [], "res": []}, []
+    checked = {k: [] for k in misses}
+    for bed in beds:
+        h0, runs = PHYSICS[bed]
+        rigid = [pose_analysis(REPO / "data" / "reference" / "bullet" / run / "poses.csv", bed,
+                               work / "rigid-body" / f"{PHYSICS_H:g}" / "bullet" / run, vdbpack) for run in runs]
+        rv = [[get(r["summary"]) for r in rigid] for _, get in PHYSICS_FIGURES]
+        rm = [statistics.fmean(v) for v in rv]
+        by_size = {}
+        for h in sorted(physics[bed], reverse=True):
+            ours = [pose_analysis(work / r["dir"] / "pellets.csv", bed, work / "physics-analysis" / r["dir"], vdbpack)
+                    for r in physics[bed][h]]
+            ov = [mean_sd([get(o["summary"]) for o in ours]) for _, get in PHYSICS_FIGURES]
+            rms = radial_rms(ours, rigid)
+            by_size[h] = (ours, ov)
+            dpv = ours[0]["summary"]["geometry"]["dpv_mm"]
+            err = pct(ov[0][0], rm[0])
+            rows.append([bed.upper() if not bed.startswith("spheres") else f"spheres, D/d = {bed[len('spheres-dd'):]}",
+                         f"{h:g} ({dpv / h:.0f})", f"{pm(*ov[0])} ({len(ours)})",
+                         f"{rm[0]:.3f} ({' '.join(f'{v:.3f}' for v in rv[0])})", fpct(err),
+                         f"{ov[1][0]:.3f} / {rm[1]:.3f} ({ov[1][0] - rm[1]:+.3f})",
+                         f"{ov[2][0]:.3f} / {rm[2]:.3f} ({ov[2][0] - rm[2]:+.3f})", fmt(rms),
+                         f"{ov[3][0]:.2f} / {rm[3]:.2f} ({ov[3][0] - rm[3]:+.2f})"])
+            if h == h0:
+                for key, ok in (("bulk", abs(err) <= 2), ("wall", abs(ov[1][0] - rm[1]) <= 0.02),
+                                ("core", abs(ov[2][0] - rm[2]) <= 0.02), ("rms", rms is not None and rms <= 0.03),
+                                ("cn", abs(ov[3][0] - rm[3]) <= 0.3)):
+                    checked[key].append(bed)
+                    if not ok:
+                        misses[key].append(bed)
+        if len(by_size) > 1:
+            coarse, fine = by_size[max(by_size)][1][0][0], by_size[min(by_size)][1][0][0]
+            checked["res"].append(bed)
+            if abs(coarse - fine) > 0.01:
+                misses["res"].append(f"{bed} ({coarse - fine:+.3f})")
+        name = f"physics-{bed}-radial.svg"
+        x, m, _ = mean_profile(rigid)
+        xmax = min(x[-1], 4.0)
+        series = []
+        for k, (h, (ours, _)) in enumerate(sorted(by_size.items(), reverse=True)):
+            xo, mo, so = mean_profile(ours)
+            keep = [i for i, v in enumerate(xo) if v <= xmax]
+            band = ([mo[i] - so[i] for i in keep], [mo[i] + so[i] for i in keep]) if so[0] is not None else None
+            series.append({"label": f"ours cgp, {h:g} mm (mean of {len(ours)})", "x": [xo[i] for i in keep],
+                           "y": [mo[i] for i in keep], "band": band, "colour": PALETTE[2 * k]})
+        keep = [i for i, v in enumerate(x) if v <= xmax]
+        series.append({"label": f"rigid body (mean of {len(rigid)})", "x": [x[i] for i in keep], "y": [m[i] for i in keep],
+                       "colour": "#444", "dash": True})
+        svgs[name] = svg_plot(f"{bed}: radial voidage against the rigid body", "distance from the column wall (d_pv)",
+                              "voidage (-)", series, (0, xmax), (0, 1))
+        plots += [f"![{bed} radial voidage against the rigid body]({svg_dir}/{name})", ""]
+
+    def target(key, text):
+        beds_ = checked[key]
+        if not beds_:
+            return []
+        return [f"- target, {text}: " + ("yes" if not misses[key] else
+                                          f"no ({', '.join(misses[key])} of {len(beds_)} beds)")]
+    out = ["## Against physics: the clean rigid-body pour", "",
+           "The same pellets poured, untapped, by a rigid-body solver with clean contacts "
+           "(Bullet, `tools/reference/bullet-pour`, friction 0.5, restitution 0.1; the pose tables "
+           "and their settings are data/reference/bullet/), against ours with the shipped defaults "
+           f"(cgp) at the coarse voxel size users run and, for some beds, at half of it. Every figure "
+           f"of both is measured alike: the pose table (our `pellets.csv`) voxelised at "
+           f"{PHYSICS_H:g} mm by `vdbpack analyze --poses`, the bed file's analysis (bulk zone and "
+           "bands in d_pv). Wall band: voidage within 0.5 d_pv of the column wall; core: beyond "
+           "1 d_pv of it (for TA1 also beyond the tubes' bands); core coordination: the mean "
+           "number of touching neighbours of the interior pellets (docs/analysis.md). rms: of the "
+           "difference between the two mean radial profiles over "
+           f"{PHYSICS_RMS_RANGE[0]:g}-{PHYSICS_RMS_RANGE[1]:g} d_pv from the wall. Ours: mean ± "
+           "stdev over the seeds; the rigid body: the mean of its seeds (each in brackets). "
+           "Nothing of ours was fitted on these beds except HC1 (docs/calibration.md fits the tap "
+           "amplitude on HC1's measured bulk voidage, 0.380, which the rigid body matches, 0.382); "
+           "every other row is a prediction of physics.", ""]
+    out += table(["bed", "voxel mm (per d_pv)", "ours bulk (seeds)", "rigid body bulk (seeds)", "ours vs rigid",
+                  "wall band ours / rigid", "core ours / rigid", "radial rms", "core coordination ours / rigid"], rows)
+    out += (target("bulk", "bulk within 2 % of the rigid body's seed mean at the coarse size")
+            + target("wall", "wall band within 0.02")
+            + target("core", "core within 0.02")
+            + target("rms", "radial-profile rms at most 0.03")
+            + target("cn", "core coordination within 0.3")
+            + target("res", "the coarse and the fine size within 0.01 of each other (bulk)"))
+    return out + [""] + plots
+
+
 def structure_section(main, study, work, vdbpack):
     beds = [b for b in HC_BEDS if b in main]
     if not beds:
@@ -865,6 +1024,13 @@ def study_section(study, svg_dir, svgs):
     return out + [""]
 
 
+def shown_path(path):
+    """@a path relative to the repository when it lies inside it (reports name no path of
+    one machine), else as it is."""
+    path = Path(path).absolute()
+    return str(path.relative_to(REPO)) if REPO in path.parents else str(path)
+
+
 def git_commit():
     def git(*a):
         return subprocess.run(["git", "-C", str(REPO), *a], capture_output=True, text=True, check=True).stdout
@@ -879,24 +1045,26 @@ def write_report(index, work, output, invocation, packed, started, vdbpack):
     excluded, svgs = [], {}
     main = load_section(index["main"], work, "mode", excluded)
     study = load_section(index["study"], work, "res", excluded)
+    physics = load_section(index.get("physics", {}), work, "res", excluded)
     svg_dir = output.stem
-    body = (summary_section(main, REFERENCE) + bed_sections(main, REFERENCE, svg_dir, svgs)
-            + trend_section(main, REFERENCE) + structure_section(main, study, work, vdbpack)
+    body = (summary_section(main, REFERENCE, work, vdbpack) + bed_sections(main, REFERENCE, svg_dir, svgs)
+            + trend_section(main, REFERENCE) + physics_section(physics, work, vdbpack, svg_dir, svgs)
+            + structure_section(main, study, work, vdbpack)
             + shell_section(main, svg_dir, svgs, study)
             + study_section(study, svg_dir, svgs))
-    results = list({r["dir"]: r for sec in (main, study) for d in sec.values()
+    results = list({r["dir"]: r for sec in (main, study, physics) for d in sec.values()
                     for rs in d.values() for r in rs}.values())
     versions = sorted({f"vdbpack {r['run']['vdbpack_version']} (OpenVDB {r['run']['openvdb_version']})"
                        for r in results})
     sources, notes = {}, []
-    for name, section in (("main", index["main"]), ("study", index["study"])):
+    for name, section in (("main", index["main"]), ("study", index["study"]), ("physics", index.get("physics", {}))):
         for bed, entry in section.items():
             per = entry.get("invocations") or {"": entry["invocation"]}
             for part, inv in per.items():
                 took = (f", {inv['wall_seconds']} s wall, {inv['packs_run']} packs run"
                         if "wall_seconds" in inv else "")
                 key = f"`{inv['command']}` ({inv['date']}, commit {inv['commit']}{took})"
-                what = f"{float(part):g} mm" if part and name == "study" else part
+                what = f"{float(part):g} mm" if part and name in ("study", "physics") else part
                 sources.setdefault(key, []).append(f"{bed.upper()} {name}" + (f" {what}" if what else ""))
             notes += [f"- {bed.upper()} {name}, {n}" for n in entry["adaptations"]]
             if entry["config"]["sets"]:
@@ -914,7 +1082,7 @@ def write_report(index, work, output, invocation, packed, started, vdbpack):
             f"- machine: {platform.machine()}, nproc {os.cpu_count()}; one thread per pack",
             f"- the {len(results)} runs shown took {sum(r['run']['wall_seconds'] for r in results):.0f} s wall "
             f"and {sum(r['run']['cpu_seconds'] for r in results):.0f} s CPU in all (one after another)",
-            f"- results: {work}/index.json; this report shows the runs of:"]
+            f"- results: {shown_path(work / 'index.json')}; this report shows the runs of:"]
     head += [f"  - {k}: {', '.join(v)}" for k, v in sources.items()]
     if notes:
         body += ["## Notes", ""] + notes + [""]
@@ -966,14 +1134,19 @@ def main():
     work, output = Path(args.work).absolute(), Path(args.output).absolute()
     index_path = work / "index.json"
     index = json.loads(index_path.read_text()) if index_path.is_file() else {"main": {}, "study": {}}
+    index.setdefault("physics", {})
     invocation = {"command": shlex.join(sys.argv), "commit": git_commit(),
                   "date": datetime.now().astimezone().strftime("%Y-%m-%d %H:%M %Z")}
-    main_runs, study_runs, main_notes, study_notes = [], [], {}, {}
+    main_runs, study_runs, physics_runs, main_notes, study_notes, physics_notes = [], [], [], {}, {}, {}
     if args.run_main:
         main_runs = plan_runs(args.beds, args.modes, [args.resolution], args, work, main_notes)
     if args.resolution_study:
         study_runs = plan_runs(args.study_beds, ["cgp"], args.study_sizes, args, work, study_notes)
-    packed = execute(list({r["dir"]: r for r in main_runs + study_runs}.values()), work, args)
+    if args.physics:
+        for bed, (h, _) in PHYSICS.items():
+            sizes = [h] + ([h / 2] if bed in args.physics_fine else [])
+            physics_runs += plan_runs([bed], ["cgp"], sizes, args, work, physics_notes)
+    packed = execute(list({r["dir"]: r for r in main_runs + study_runs + physics_runs}.values()), work, args)
     invocation.update(wall_seconds=round(time.monotonic() - started), packs_run=packed[0],
                       packs_reused=packed[1])
     if main_runs:
@@ -981,6 +1154,8 @@ def main():
                      invocation, main_notes)
     if study_runs:
         update_index(index, "study", study_runs, {"sets": args.set}, invocation, study_notes)
+    if physics_runs:
+        update_index(index, "physics", physics_runs, {"sets": args.set}, invocation, physics_notes)
     write_atomic(index_path, json.dumps(index, indent=1) + "\n")
     write_report(index, work, output, invocation, packed, started, args.vdbpack)
     print(f"validate: wrote {output}", file=sys.stderr)
