@@ -219,9 +219,14 @@ def main():
              "## Why this knob", "",
              "Every other parameter of cgp is fixed from its physical meaning before this fit "
              "(docs/engine.md, \"Parameters and where their values come from\"). The taps stand for the "
+             "agitation of the pour (arriving pellets knock the top layers about, and the bed settles "
+             "collectively denser than any sequence of single pellets going down where they can: "
+             "docs/engine.md, \"Why a lattice pellet stopped where a rigid body does not\") and for the "
              "gentle tapping of the experiments, whose strength the paper does not give: their amplitude "
              "is the one length of the model with no physical value to take, so it is fitted, on one bed, "
-             "and every other bed is a prediction.", "",
+             "and every other bed is a prediction. HC1's measured bulk voidage (0.380) is also what the "
+             "clean rigid-body pour of its pellets gives (0.382, data/reference/bullet), so the fit is one "
+             "to physics as much as to the experiment.", "",
              f"## Scan at {args.resolution:g} mm", ""]
     lines += validate.table([knob, "bulk per seed", "bulk mean ± sd", "standard error", "vs measured",
                              "envelope solid share", "bulk tilted 50-70°", "cpu s (median)"], rows)

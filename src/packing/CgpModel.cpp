@@ -1,6 +1,7 @@
 /// @file packing/CgpModel.cpp
-/// @brief Collision-guided packing, DigiCGP: gravity, taps, support-based
-/// tipping, slides and the moves and turns that the contacts steer (docs/engine.md).
+/// @brief Collision-guided packing, DigiCGP: gravity, taps, support-based tipping, the
+/// descent along what the contacts allow (or the paper's guided move), slides, and the
+/// turns that the contacts to the sides steer (docs/engine.md, "The cgp turn").
 #include "packing/Models.h"
 #include "packing/Descent.h"
 #include "packing/Moves.h"

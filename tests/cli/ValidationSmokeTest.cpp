@@ -5,15 +5,15 @@
 /// d_pv, about 50 s of CPU), then analysed. The test fails when the bulk
 /// voidage leaves the band below.
 ///
-/// The band: at 0.5 mm the default cgp (tap_amplitude 1.1 mm, fitted on HC1 in
-/// docs/calibration.md) gave HC1 bulk voidages 0.3925, 0.3805, 0.3834 and 0.3974 for seeds
-/// 1-4 (mean 0.389, seed-to-seed stdev 0.008; the resolution study of docs/validation.md,
-/// `vdbpack pack data/beds/hc1.toml --seed S --threads 1 grid.voxel_size=0.5`, 42-55 s of
-/// CPU each). A change that alters the random streams changes the bed as a new seed
-/// would, so the band is the mean +- 3 seed stdevs (+- 0.024). It excludes the paper's
-/// cgp read literally (a quench without taps: 0.430 at 0.5 mm, docs/engine.md) and the
-/// taps twice as strong (`packing.tap_amplitude=2`, 0.363). Seed 1 packs the same bed
-/// at any thread count.
+/// The band: at 0.5 mm the default cgp (tap_amplitude 1.05 mm, fitted on HC1 in
+/// docs/calibration.md) gave HC1 bulk voidages 0.377, 0.383, 0.370 and 0.394 for seeds 1-4
+/// (mean 0.381, seed-to-seed stdev 0.010; the confirmation of docs/calibration.md,
+/// `vdbpack pack data/beds/hc1.toml --seed S --threads 1 grid.voxel_size=0.5
+/// packing.tap_amplitude=1.05`, 42 s of CPU each). A change that alters the random streams
+/// changes the bed as a new seed would, so the band is the mean +- 3 seed stdevs (+- 0.030).
+/// It excludes the paper's cgp read literally (0.424 at 0.5 mm, seed 1) and cgp without
+/// taps (0.429 ± 0.021, seeds 1-4); the tap amplitude itself is too weak a knob for the band
+/// to tell 0.5 mm from 2 mm (0.394 and 0.367). Seed 1 packs the same bed at any thread count.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -28,8 +28,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double SMOKE_MEAN = 0.389;    // seeds 1-4 at 0.5 mm, see above
-constexpr double SMOKE_SEED_SD = 0.008; // their sample stdev
+constexpr double SMOKE_MEAN = 0.381;    // seeds 1-4 at 0.5 mm, see above
+constexpr double SMOKE_SEED_SD = 0.010; // their sample stdev
 constexpr double SMOKE_HALF_BAND = 3 * SMOKE_SEED_SD;
 
 } // namespace

@@ -48,7 +48,7 @@ const char* toString(CgpTranslation translation);
 /// Parameters of collision-guided packing, DigiCGP (docs/engine.md, "The cgp turn").
 struct CgpParams {
     double tapProbability = 0.8;          ///< chance per blocked turn of a tap
-    double tapAmplitude = 1.1;            ///< mm: a tap lifts and shifts a pellet by up to this (fitted on HC1, docs/calibration.md)
+    double tapAmplitude = 1.05;           ///< mm: a tap lifts and shifts a pellet by up to this (fitted on HC1, docs/calibration.md)
     double tapRotationProbability = 1.0;  ///< chance that a tap also turns the pellet in the air
     CgpTipping tipping = CgpTipping::Support;
     double tipMargin = 0.25;              ///< mm: the COM within this of the support's edge tips (edge rounding)
