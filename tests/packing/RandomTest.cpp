@@ -127,6 +127,8 @@ TEST(Random, RoundAtRandomKeepsTheMean)
             sum += r;
         }
         EXPECT_NEAR(sum / n, x, 0.02) << x;
-        if (x == std::floor(x)) EXPECT_EQ(rng.roundAtRandom(x), int32_t(x));
+        if (x == std::floor(x)) {
+            EXPECT_EQ(rng.roundAtRandom(x), int32_t(x));
+        }
     }
 }
