@@ -8,6 +8,7 @@ add_executable(vdbpack_tests
   shape/MeshShapeTest.cpp
   shape/MeshCrossingsTest.cpp
   shape/MeshVoxelizeTest.cpp
+  shape/MeshResampleTest.cpp
   container/ContainerTest.cpp
   grid/VoxelSetTest.cpp
   grid/GridBuildTest.cpp

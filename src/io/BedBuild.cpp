@@ -504,7 +504,8 @@ void buildBed(BedDraft& d, Diagnostics& diag)
         if (!p.valid && p.given) { shapes[i] = p.given; continue; }
         if (!p.valid || !checkPelletGeometry(p, diag)) { shapesOk = false; continue; }
         const Origin origin{p.context(), "shape", &p.spec, findType(shapeTypes(), p.spec.type), &p.lines, p.line};
-        shapes[i] = guarded(diag, origin, [&] { return makeShape(p.spec, 0); });
+        // Mesh pellets: made for the lattice (their poses may use a mesh resampled for it).
+        shapes[i] = guarded(diag, origin, [&] { return makeShape(p.spec, h); });
         shapesOk &= shapes[i] != nullptr;
     }
     if (d.pelletsValid && !d.pellets.empty()) settlePopulation(d, diag);
@@ -521,18 +522,6 @@ void buildBed(BedDraft& d, Diagnostics& diag)
         }
         if (diag.empty() && d.voxelSizeValid) {
             checkMemory(d, estimateMemoryBytes(b), diag);
-        }
-    }
-    if (!diag.empty() || !d.voxelSizeValid) return;
-
-    // Mesh pellets: sample the master level sets at least as finely as the lattice.
-    for (size_t n = 0; n < b.population.kinds.size(); ++n) {
-        PelletKind& k = b.population.kinds[n];
-        const GeometrySpec& spec = b.pelletSpec(n);
-        if (spec.type == "mesh" && k.shape->minWidth() / 64.0 > h) {
-            const PelletDraft& p = d.pellets[n];
-            const Origin origin{p.context(), "shape", &spec, findType(shapeTypes(), "mesh"), &p.lines, p.line};
-            k.shape = guarded(diag, origin, [&] { return makeShape(spec, h); });
         }
     }
 }

@@ -8,6 +8,7 @@
 #include <vdbpack/Files.h>
 #include <vdbpack/io/PelletsCsv.h>
 #include <vdbpack/io/VdbFile.h>
+#include <vdbpack/shape/MeshShape.h>
 
 #include <nlohmann/json.hpp>
 
@@ -99,6 +100,20 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     j["occupancy_memory_mb"] = double(res.occupancyBytes) / (1024.0 * 1024.0);
     j["occupancy_top_mm"] = res.occupancyTopMm;
     j["step_replays"] = res.stepReplays;
+    // Mesh pellets: the mesh their poses used (MeshShape, "Resampling").
+    nlohmann::json meshes = nlohmann::json::array();
+    for (const PelletKind& k : bed.population.kinds) {
+        const auto* mesh = dynamic_cast<const MeshShape*>(k.shape.get());
+        if (!mesh) continue;
+        nlohmann::json m = {{"kind", k.name},
+                            {"file_triangles", mesh->triangleCount()},
+                            {"pose_triangles", mesh->poseTriangleCount()},
+                            {"resampled", mesh->resampled()}};
+        if (mesh->resampled()) m["volume_error"] = mesh->resampleVolumeError();
+        else if (!mesh->resampleNote().empty()) m["why_not_resampled"] = mesh->resampleNote();
+        meshes.push_back(m);
+    }
+    if (!meshes.empty()) j["mesh_pellets"] = meshes;
     if (!info.startPoses.empty()) {
         j["start_poses"] = info.startPoses;
         j["start_pellets_nudged"] = res.startNudged;

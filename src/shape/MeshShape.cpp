@@ -11,6 +11,7 @@
 #include <vdbpack/shape/TriangleMesh.h>
 
 #include <openvdb/tools/MeshToVolume.h>
+#include <openvdb/tools/VolumeToMesh.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -22,6 +23,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace vdbpack {
@@ -204,11 +206,110 @@ struct MeshShape::Impl {
     Vec3d fileCentroid = Vec3d::Zero();
     Vec3d extent = Vec3d::Zero();
     double radius = 0, radius2 = 0, minWidth = 0;
-    std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses
-    std::unique_ptr<detail::BodyCrossings> body;  // for contains() and insideRuns()
+    size_t triangles = 0;  // of the file's mesh (after welding)
+    std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses (file's or resampled)
+    std::unique_ptr<detail::BodyCrossings> body;  // the file's mesh: contains(), insideRuns()
+    // Resampling (MeshShape::Resampling): the lattice it was decided for, whether the
+    // poses use the resampled mesh, its relative volume error and why not, if not.
+    double voxelSize = 0;
+    bool resampled = false;
+    double volumeError = 0;
+    std::string resampleNote;
 };
 
-MeshShape::MeshShape(const std::string& path, double unitScale) : mImpl(std::make_unique<Impl>())
+namespace {
+
+/// The resampled mesh of a body-frame mesh, or why there is none (MeshShape::Resampling).
+struct Resampled {
+    TriangleMesh mesh;
+    double volumeError = 0;  // (V_resampled - V_file) / V_file
+    std::string note;        // empty when the mesh is used
+};
+
+/// The closed mesh of the polygons volumeToMesh made (quads split along a diagonal),
+/// welded, checked and turned outwards; throws MeshError when it is not closed.
+TriangleMesh polygonMesh(const std::vector<openvdb::Vec3s>& points, const std::vector<openvdb::Vec3I>& triangles,
+                         const std::vector<openvdb::Vec4I>& quads)
+{
+    TriangleMesh m;
+    m.points.reserve(points.size());
+    for (const auto& p : points) m.points.emplace_back(double(p.x()), double(p.y()), double(p.z()));
+    m.triangles.reserve(triangles.size() + 2 * quads.size());
+    for (const auto& t : triangles) m.triangles.push_back({t[0], t[1], t[2]});
+    for (const auto& q : quads) {
+        m.triangles.push_back({q[0], q[1], q[2]});
+        m.triangles.push_back({q[0], q[2], q[3]});
+    }
+    weldVertices(m);
+    validateMesh(m, "the resampled mesh");
+    return m;
+}
+
+Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double h)
+{
+    using namespace openvdb;
+    Resampled r;
+    const double fine = h / MeshShape::RESAMPLE_FINENESS;
+    // The fewest triangles the resampling can give: every leaf node (8^3 fine voxels)
+    // of the surface one quad. When the file's mesh has no more than twice as many, it
+    // is kept; so is a mesh whose fine grid would be too large.
+    const double leaf = 8.0 * fine;
+    const double fewest = 2.0 * props.area / (leaf * leaf);
+    if (double(mesh.triangles.size()) <= 2.0 * fewest) {
+        r.note = "the file's mesh has no more triangles than the lattice resolves";
+        return r;
+    }
+    if (props.area / (fine * fine) > 5e7) {
+        r.note = "the fine grid of the resampling would be too large";
+        return r;
+    }
+    try {
+        std::vector<Vec3s> points;
+        points.reserve(mesh.points.size());
+        for (const Vec3d& p : mesh.points) points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+        std::vector<Vec3I> triangles;
+        triangles.reserve(mesh.triangles.size());
+        for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+        const std::vector<Vec4I> noQuads;
+        const math::Transform::Ptr xform = math::Transform::createLinearTransform(fine);
+        const FloatGrid::Ptr grid = tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, noQuads, 3.0f);
+
+        // The adaptive mesh's polygons are chords of the surface: it is a little smaller
+        // than the solid. Move the iso-surface out by the volume it lacks over its area
+        // (once), and mesh again.
+        std::vector<Vec3s> op;
+        std::vector<Vec3I> ot;
+        std::vector<Vec4I> oq;
+        tools::volumeToMesh(*grid, op, ot, oq, 0.0, MeshShape::RESAMPLE_ADAPTIVITY);
+        const MeshProperties first = meshProperties(polygonMesh(op, ot, oq));
+        const double shift = (props.volume - first.volume) / first.area;
+        op.clear(), ot.clear(), oq.clear();
+        if (std::abs(shift) < 2.0 * fine) tools::volumeToMesh(*grid, op, ot, oq, shift, MeshShape::RESAMPLE_ADAPTIVITY);
+        else tools::volumeToMesh(*grid, op, ot, oq, 0.0, MeshShape::RESAMPLE_ADAPTIVITY);
+        r.mesh = polygonMesh(op, ot, oq);
+    } catch (const std::exception& e) {  // MeshError, or openvdb's
+        r.mesh = {};
+        r.note = std::string("the resampling failed: ") + e.what();
+        return r;
+    }
+    r.volumeError = (meshProperties(r.mesh).volume - props.volume) / props.volume;
+    if (!(std::abs(r.volumeError) <= MeshShape::RESAMPLE_MAX_VOLUME_ERROR)) {
+        std::ostringstream os;
+        os << "the resampled mesh's volume is " << std::showpos << std::setprecision(3) << 100.0 * r.volumeError
+           << " % off";
+        r.note = os.str();
+    } else if (2 * r.mesh.triangles.size() > mesh.triangles.size()) {
+        r.note = "the resampled mesh has more than half the file's triangles";
+    }
+    if (!r.note.empty()) r.mesh = {};
+    return r;
+}
+
+} // namespace
+
+MeshShape::MeshShape(const std::string& path, double unitScale) : MeshShape(path, unitScale, 0.0) {}
+
+MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize) : mImpl(std::make_unique<Impl>())
 {
     static std::atomic<uint64_t> meshes{0};
     Impl& m = *mImpl;
@@ -245,13 +346,28 @@ MeshShape::MeshShape(const std::string& path, double unitScale) : mImpl(std::mak
     }
     m.minWidth = width;
 
+    m.triangles = mesh.triangles.size();
     m.body = std::make_unique<detail::BodyCrossings>(mesh.points, mesh.triangles, m.radius);
-    m.mesh = std::make_unique<detail::BodyMesh>(std::move(mesh.points), std::move(mesh.triangles), m.radius);
-}
 
-MeshShape::MeshShape(const std::string& path, double unitScale, double /*sampleSize*/)
-    : MeshShape(path, unitScale)
-{
+    // The poses: from the resampled mesh when the lattice is known and it is worth it.
+    m.voxelSize = voxelSize > 0 && std::isfinite(voxelSize) ? voxelSize : 0;
+    if (m.voxelSize > 0) {
+        Resampled r = resample(mesh, m.props, m.voxelSize);
+        m.volumeError = r.volumeError;
+        m.resampleNote = r.note;
+        if (r.note.empty()) {
+            m.resampled = true;
+            double rr2 = 0;
+            for (const Vec3d& p : r.mesh.points) rr2 = std::max(rr2, p.squaredNorm());
+            // The resampled surface may lie a little outside the file's: the bounding
+            // sphere holds both.
+            m.radius2 = std::max(m.radius2, rr2);
+            m.radius = std::sqrt(m.radius2);
+            m.mesh = std::make_unique<detail::BodyMesh>(std::move(r.mesh.points), std::move(r.mesh.triangles), m.radius);
+            return;
+        }
+    }
+    m.mesh = std::make_unique<detail::BodyMesh>(std::move(mesh.points), std::move(mesh.triangles), m.radius);
 }
 
 MeshShape::~MeshShape() = default;
@@ -260,9 +376,16 @@ std::string MeshShape::describe() const
 {
     const Impl& m = *mImpl;
     std::ostringstream os;
-    os << "mesh '" << m.path << "': " << m.mesh->triangles.size() << " triangles, volume "
+    os << "mesh '" << m.path << "': " << m.triangles << " triangles, volume "
        << m.props.volume << " mm^3, surface " << m.props.area << " mm^2, extent "
        << m.extent.x() << " x " << m.extent.y() << " x " << m.extent.z() << " mm";
+    if (m.resampled) {
+        os << "; poses from a resampled mesh of " << m.mesh->triangles.size() << " triangles (level set at h/"
+           << RESAMPLE_FINENESS << " = " << m.voxelSize / RESAMPLE_FINENESS << " mm, volume error " << std::showpos
+           << std::setprecision(2) << 100.0 * m.volumeError << std::noshowpos << " %)";
+    } else if (m.voxelSize > 0) {
+        os << "; poses from the file's mesh (" << m.resampleNote << ")";
+    }
     return os.str();
 }
 
@@ -272,7 +395,11 @@ double MeshShape::boundingRadius() const { return mImpl->radius; }
 double MeshShape::minWidth() const { return mImpl->minWidth; }
 const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
-size_t MeshShape::triangleCount() const { return mImpl->mesh->triangles.size(); }
+size_t MeshShape::triangleCount() const { return mImpl->triangles; }
+size_t MeshShape::poseTriangleCount() const { return mImpl->mesh->triangles.size(); }
+bool MeshShape::resampled() const { return mImpl->resampled; }
+double MeshShape::resampleVolumeError() const { return mImpl->volumeError; }
+const std::string& MeshShape::resampleNote() const { return mImpl->resampleNote; }
 
 bool MeshShape::contains(const Vec3d& p) const
 {

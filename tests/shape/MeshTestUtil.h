@@ -1,6 +1,6 @@
 /// @file tests/shape/MeshTestUtil.h
 /// @brief Closed meshes built in code for the mesh tests (box, box with fan faces,
-/// octahedron, torus), a scratch folder and random rotations.
+/// octahedron, UV sphere, torus), a scratch folder and random rotations.
 #pragma once
 
 #include <vdbpack/Types.h>
@@ -68,6 +68,33 @@ inline TriangleMesh octahedronMesh(double r)
                 if ((sx + sy + sz) % 2 == 0) m.triangles.push_back({a, b, c});
                 else m.triangles.push_back({a, c, b});
             }
+    return m;
+}
+
+/// A UV sphere of radius r about the origin, vertices on the sphere: nu segments around
+/// z, nv bands from pole to pole (fans at the poles), 2 nu (nv - 1) triangles, outward
+/// oriented.
+inline TriangleMesh uvSphereMesh(double r, int nu, int nv)
+{
+    TriangleMesh m;
+    m.points.emplace_back(0, 0, -r);
+    for (int j = 1; j < nv; ++j) {
+        const double th = M_PI * j / nv;
+        for (int i = 0; i < nu; ++i) {
+            const double ph = 2 * M_PI * i / nu;
+            m.points.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), -r * std::cos(th));
+        }
+    }
+    m.points.emplace_back(0, 0, r);
+    auto id = [&](int j, int i) { return uint32_t(1 + (j - 1) * nu + i % nu); };
+    const uint32_t top = uint32_t(m.points.size() - 1);
+    for (int i = 0; i < nu; ++i) m.triangles.push_back({0, id(1, i + 1), id(1, i)});
+    for (int j = 1; j < nv - 1; ++j)
+        for (int i = 0; i < nu; ++i) {
+            m.triangles.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+            m.triangles.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+        }
+    for (int i = 0; i < nu; ++i) m.triangles.push_back({top, id(nv - 1, i), id(nv - 1, i + 1)});
     return m;
 }
 

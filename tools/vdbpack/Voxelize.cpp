@@ -40,6 +40,14 @@ void printShape(const std::string& name, const Shape& shape, const Pose& pose, d
     std::printf("  d_pv = (6V/pi)^1/3  %.4f mm\n", shape.dpv());
     std::printf("  d_ps = 6V/S         %.4f mm\n", shape.dps());
     std::printf("  bounding radius     %.4f mm\n", shape.boundingRadius());
+    if (const auto* mesh = dynamic_cast<const MeshShape*>(&shape)) {
+        if (mesh->resampled()) {
+            std::printf("  pose mesh           resampled, %zu triangles (file %zu), volume %+.3f %% of the file's\n",
+                        mesh->poseTriangleCount(), mesh->triangleCount(), 100.0 * mesh->resampleVolumeError());
+        } else {
+            std::printf("  pose mesh           the file's, %zu triangles\n", mesh->triangleCount());
+        }
+    }
     std::printf("  pose                COM (%.4f, %.4f, %.4f) mm, q (w x y z) = (%.6f %.6f %.6f %.6f)\n", pose.com.x(),
                 pose.com.y(), pose.com.z(), pose.rotation.w(), pose.rotation.x(), pose.rotation.y(), pose.rotation.z());
     std::printf("  voxel size          %.4f mm (%.1f voxels per d_pv)\n", h, shape.dpv() / h);
@@ -91,7 +99,9 @@ int run(const VoxelizeOptions& o)
         name = kind->name;
     } else {
         if (h <= 0) throw Error("--voxel-size is required with --mesh (mm per voxel, > 0)");
-        shape = std::make_shared<MeshShape>(o.meshFile, o.meshScale);
+        // Made for the lattice, as a bed's mesh pellet is: its poses may use a mesh
+        // resampled for it.
+        shape = std::make_shared<MeshShape>(o.meshFile, o.meshScale, h);
         name = o.meshFile;
     }
 

@@ -13,9 +13,29 @@
 /// by an infinitesimal amount, so that it always crosses a closed mesh an even number of
 /// times, and a point on a face is inside on one side of the face only (e.g. the lattice
 /// points of an axis-aligned box [lo, hi] are those in [lo, hi) along x and y).
-/// contains() and insideRuns() agree sample by sample; the voxeliser (latticeColumns())
-/// decides each pose in its own frame, so it agrees with contains() except for points
-/// within rounding (about 1e-15 of the pellet's size) of the surface.
+/// contains() and insideRuns() agree sample by sample, and always use the file's mesh.
+/// The voxeliser (latticeColumns()) decides each pose in its own frame from the pose
+/// mesh: the file's mesh, where it agrees with contains() except for points within
+/// rounding (about 1e-15 of the pellet's size) of the surface; or, when the shape was
+/// made for a lattice and the file's mesh has more triangles than that lattice resolves,
+/// a resampled mesh whose size depends on the voxel size and not on the file's triangle
+/// count (see Resampling below), so that a pose costs the same for 2 thousand or a
+/// million triangles.
+///
+/// Resampling (MeshShape(path, unitScale, voxelSize) with voxelSize h > 0): the file's
+/// mesh, in the body frame, becomes a level set at h / RESAMPLE_FINENESS
+/// (openvdb::tools::meshToLevelSet), and that an adaptive closed mesh again
+/// (tools::volumeToMesh, adaptivity RESAMPLE_ADAPTIVITY: flat and gently curved parts
+/// merge up to a leaf node, 8 fine voxels). The adaptive polygons are chords, a little
+/// inside the surface: the iso-surface is moved out once by the volume the first mesh
+/// lacks over its area. The poses use the resampled mesh only when
+/// - the file's mesh has more than twice the fewest triangles the resampling can give
+///   (2 per leaf node of the surface: 2 area / (8 h / RESAMPLE_FINENESS)^2), and the
+///   fine grid is not too large (area / fine^2 <= 5e7);
+/// - the resampled mesh is closed and has at most half the file's triangles;
+/// - its volume is within RESAMPLE_MAX_VOLUME_ERROR of the file's mesh (relative).
+/// Otherwise the poses use the file's mesh, and describe() says why. The resampling is
+/// decided once, at construction, the same on any number of threads.
 /// Precondition: the mesh is closed (every edge shared by exactly two triangles) and
 /// consistently oriented; open meshes are refused with a MeshError.
 /// Thread safety: immutable after construction; every method may be called from any
@@ -37,10 +57,10 @@ public:
     /// @throws MeshError naming the file when it is missing, unreadable, empty, not
     ///         closed, inconsistently oriented or has (near) zero volume
     explicit MeshShape(const std::string& path, double unitScale = 1.0);
-    /// As MeshShape(path, unitScale). @a sampleSize sized the level set that was the
-    /// solid before crossing parity, and has no effect.
-    [[deprecated("the sample size has no effect: the solid is the mesh itself; call MeshShape(path, unitScale)")]]
-    MeshShape(const std::string& path, double unitScale, double sampleSize);
+    /// As MeshShape(path, unitScale), for a lattice of @a voxelSize mm per voxel: the
+    /// poses use a resampled mesh when the file's mesh has more triangles than that
+    /// lattice resolves (see Resampling above). @a voxelSize <= 0: the file's mesh.
+    MeshShape(const std::string& path, double unitScale, double voxelSize);
     ~MeshShape() override;
 
     std::string kind() const override { return "mesh"; }
@@ -66,8 +86,26 @@ public:
     const std::string& path() const;
     /// @return the COM of the mesh in the file's own frame, after unit scaling (mm)
     Vec3d fileCentroid() const;
-    /// @return number of triangles read
+    /// @return number of triangles read (after welding)
     size_t triangleCount() const;
+    /// @return number of triangles of the mesh the poses use (triangleCount() unless
+    ///         resampled())
+    size_t poseTriangleCount() const;
+    /// @return true when the poses use the resampled mesh
+    bool resampled() const;
+    /// @return (V_resampled - V_file) / V_file of the resampled mesh (0 when none was
+    ///         made; also set when it was made but refused for its volume)
+    double resampleVolumeError() const;
+    /// @return why the poses use the file's mesh although a voxel size was given
+    ///         (empty when resampled() or no voxel size was given)
+    const std::string& resampleNote() const;
+
+    /// The level set of the resampling is at voxelSize / RESAMPLE_FINENESS.
+    static constexpr double RESAMPLE_FINENESS = 3.0;
+    /// volumeToMesh's adaptivity for the resampled mesh.
+    static constexpr double RESAMPLE_ADAPTIVITY = 0.1;
+    /// The largest relative volume error of a resampled mesh the poses use.
+    static constexpr double RESAMPLE_MAX_VOLUME_ERROR = 0.005;
 
 private:
     struct Impl;
