@@ -108,7 +108,8 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
         nlohmann::json m = {{"kind", k.name},
                             {"file_triangles", mesh->triangleCount()},
                             {"pose_triangles", mesh->poseTriangleCount()},
-                            {"resampled", mesh->resampled()}};
+                            {"resampled", mesh->resampled()},
+                            {"vertices_welded_near", mesh->weldedNearCount()}};
         if (mesh->resampled()) m["volume_error"] = mesh->resampleVolumeError();
         else if (!mesh->resampleNote().empty()) m["why_not_resampled"] = mesh->resampleNote();
         meshes.push_back(m);

@@ -207,6 +207,7 @@ struct MeshShape::Impl {
     Vec3d extent = Vec3d::Zero();
     double radius = 0, radius2 = 0, minWidth = 0;
     size_t triangles = 0;  // of the file's mesh (after welding)
+    size_t weldedNear = 0;  // vertices loadMesh() welded within its tolerance, not exactly equal
     std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses (file's or resampled)
     std::unique_ptr<detail::BodyCrossings> body;  // the file's mesh: contains(), insideRuns()
     // Resampling (MeshShape::Resampling): the lattice it was decided for, whether the
@@ -347,6 +348,7 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize
     m.minWidth = width;
 
     m.triangles = mesh.triangles.size();
+    m.weldedNear = mesh.weldedNear;
     m.body = std::make_unique<detail::BodyCrossings>(mesh.points, mesh.triangles, m.radius);
 
     // The poses: from the resampled mesh when the lattice is known and it is worth it.
@@ -379,6 +381,9 @@ std::string MeshShape::describe() const
     os << "mesh '" << m.path << "': " << m.triangles << " triangles, volume "
        << m.props.volume << " mm^3, surface " << m.props.area << " mm^2, extent "
        << m.extent.x() << " x " << m.extent.y() << " x " << m.extent.z() << " mm";
+    if (m.weldedNear > 0)
+        os << "; " << m.weldedNear << (m.weldedNear == 1 ? " vertex" : " vertices")
+           << " welded to a neighbour within " << WELD_TOLERANCE << " of its size";
     if (m.resampled) {
         os << "; poses from a resampled mesh of " << m.mesh->triangles.size() << " triangles (level set at h/"
            << RESAMPLE_FINENESS << " = " << m.voxelSize / RESAMPLE_FINENESS << " mm, volume error " << std::showpos
@@ -396,6 +401,7 @@ double MeshShape::minWidth() const { return mImpl->minWidth; }
 const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
 size_t MeshShape::triangleCount() const { return mImpl->triangles; }
+size_t MeshShape::weldedNearCount() const { return mImpl->weldedNear; }
 size_t MeshShape::poseTriangleCount() const { return mImpl->mesh->triangles.size(); }
 bool MeshShape::resampled() const { return mImpl->resampled; }
 double MeshShape::resampleVolumeError() const { return mImpl->volumeError; }

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <sstream>
 #include <tuple>
+#include <unordered_map>
 
 namespace vdbpack {
 
@@ -149,12 +150,12 @@ TriangleMesh loadMesh(const std::string& path, double unitScale)
             throw MeshError(quoted(path) + " has vertices with non-finite coordinates");
     }
 
-    weldVertices(mesh);
+    weldVertices(mesh, WELD_TOLERANCE);
     validateMesh(mesh, path);
     return mesh;
 }
 
-void weldVertices(TriangleMesh& mesh)
+size_t weldVertices(TriangleMesh& mesh, double relativeTolerance)
 {
     // Merge by exact position: sort the referenced points lexicographically, then
     // number the distinct positions.
@@ -180,6 +181,62 @@ void weldVertices(TriangleMesh& mesh)
         remap[order[n]] = uint32_t(points.size() - 1);
     }
 
+    // Within the tolerance: each distinct position (in the sorted order) joins the first
+    // kept one within reach, found through a hash of cells one tolerance wide.
+    size_t near = 0;
+    if (relativeTolerance > 0.0 && points.size() > 1) {
+        Bounds box{points.front(), points.front()};
+        for (const Vec3d& p : points) {
+            box.min = box.min.cwiseMin(p);
+            box.max = box.max.cwiseMax(p);
+        }
+        const double tol = relativeTolerance * (box.max - box.min).norm();
+        if (tol > 0.0 && std::isfinite(tol)) {
+            struct CellHash {
+                size_t operator()(const std::array<int64_t, 3>& c) const
+                {
+                    return size_t(c[0] * 73856093LL) ^ size_t(c[1] * 19349663LL) ^ size_t(c[2] * 83492791LL);
+                }
+            };
+            std::unordered_map<std::array<int64_t, 3>, std::vector<uint32_t>, CellHash> cells;
+            auto cellOf = [&](const Vec3d& p) {
+                const Vec3d q = (p - box.min) / tol;
+                return std::array<int64_t, 3>{int64_t(std::floor(q.x())), int64_t(std::floor(q.y())),
+                                              int64_t(std::floor(q.z()))};
+            };
+            std::vector<uint32_t> joined(points.size());
+            std::vector<Vec3d> kept;
+            kept.reserve(points.size());
+            for (size_t n = 0; n < points.size(); ++n) {
+                const std::array<int64_t, 3> c = cellOf(points[n]);
+                int64_t found = -1;
+                for (int dx = -1; dx <= 1 && found < 0; ++dx)
+                    for (int dy = -1; dy <= 1 && found < 0; ++dy)
+                        for (int dz = -1; dz <= 1 && found < 0; ++dz) {
+                            const auto it = cells.find({c[0] + dx, c[1] + dy, c[2] + dz});
+                            if (it == cells.end()) continue;
+                            for (uint32_t k : it->second)
+                                if ((kept[k] - points[n]).norm() <= tol) {
+                                    found = k;
+                                    break;
+                                }
+                        }
+                if (found >= 0) {
+                    joined[n] = uint32_t(found);
+                    ++near;
+                } else {
+                    joined[n] = uint32_t(kept.size());
+                    cells[c].push_back(uint32_t(kept.size()));
+                    kept.push_back(points[n]);
+                }
+            }
+            if (near > 0) {
+                for (uint32_t i : order) remap[i] = joined[remap[i]];
+                points = std::move(kept);
+            }
+        }
+    }
+
     // Drop triangles that use a vertex twice (or refer to no vertex).
     std::vector<std::array<uint32_t, 3>> triangles;
     triangles.reserve(mesh.triangles.size());
@@ -191,6 +248,8 @@ void weldVertices(TriangleMesh& mesh)
     }
     mesh.points = std::move(points);
     mesh.triangles = std::move(triangles);
+    mesh.weldedNear += near;
+    return near;
 }
 
 void validateMesh(TriangleMesh& mesh, const std::string& name)

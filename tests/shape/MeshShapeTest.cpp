@@ -487,6 +487,92 @@ TEST(MeshLoad, OpenMeshIsAMeshError)
     EXPECT_THROW((MeshVessel{dir.file("open-cube.stl"), 1.0, 1.0}), MeshError);
 }
 
+/// A UV sphere whose seam is written twice, as a generator that computes every column of
+/// vertices from its angle does: the column at 2 pi is its own vertices, @a seamShift mm
+/// plus sin(2 pi) r sin(th) (a rounding error, about 1e-15 mm) away from the column at 0.
+static TriangleMesh seamSphere(double r, int nu, int nv, double seamShift)
+{
+    TriangleMesh m;
+    m.points.emplace_back(0, 0, -r);
+    for (int j = 1; j < nv; ++j) {
+        const double th = M_PI * j / nv;
+        for (int i = 0; i <= nu; ++i) {
+            const double ph = 2 * M_PI * i / nu;
+            m.points.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph) + (i == nu ? seamShift : 0.0),
+                                  -r * std::cos(th));
+        }
+    }
+    m.points.emplace_back(0, 0, r);
+    auto id = [&](int j, int i) { return uint32_t(1 + (j - 1) * (nu + 1) + i); };
+    const uint32_t top = uint32_t(m.points.size() - 1);
+    for (int i = 0; i < nu; ++i) m.triangles.push_back({0, id(1, i + 1), id(1, i)});
+    for (int j = 1; j < nv - 1; ++j)
+        for (int i = 0; i < nu; ++i) {
+            m.triangles.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
+            m.triangles.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
+        }
+    for (int i = 0; i < nu; ++i) m.triangles.push_back({top, id(nv - 1, i), id(nv - 1, i + 1)});
+    return m;
+}
+
+TEST(MeshLoad, SeamARoundingErrorApartIsWeldedAndCounted)
+{
+    TempDir dir("seam");
+    const double r = 5.0;
+    const int nu = 64, nv = 32;
+    // The seam column at 2 pi differs from the one at 0 by sin(2 pi) only: not exactly
+    // equal (the exact weld leaves it open), within the weld tolerance.
+    const TriangleMesh seam = seamSphere(r, nu, nv, 0.0);
+    size_t differ = 0;
+    for (int j = 1; j < nv; ++j)
+        differ += seam.points[size_t(1 + (j - 1) * (nu + 1))] != seam.points[size_t(1 + (j - 1) * (nu + 1) + nu)];
+    ASSERT_GT(differ, 0u) << "the test mesh's seam is exactly welded already";
+    TriangleMesh exact = seam;
+    EXPECT_EQ(weldVertices(exact), 0u);
+    EXPECT_THROW(validateMesh(exact, "seam"), MeshError);
+
+    writeStl(dir.file("seam.stl"), seam, true);
+    const TriangleMesh loaded = loadMesh(dir.file("seam.stl"));
+    EXPECT_EQ(loaded.weldedNear, differ);
+    EXPECT_EQ(loaded.points.size(), size_t(2 + (nv - 1) * nu));
+    EXPECT_EQ(loaded.triangles.size(), size_t(2 * nu * (nv - 1)));
+    // The divergence-theorem volume needs no connectivity: the unwelded file's is the truth.
+    const double volume = meshProperties(seam).volume;
+    EXPECT_NEAR(meshProperties(loaded).volume, volume, 1e-6 * volume);
+
+    const MeshShape shape(dir.file("seam.stl"));
+    EXPECT_EQ(shape.weldedNearCount(), differ);
+    EXPECT_NE(shape.describe().find(std::to_string(differ) + " vertices welded to a neighbour within 1e-06 of its size"),
+              std::string::npos)
+        << shape.describe();
+}
+
+TEST(MeshLoad, SeamFartherApartThanTheToleranceIsStillOpen)
+{
+    // 1e-4 of the sphere's 17 mm diagonal is not a rounding error: the file is refused.
+    TempDir dir("seam-gap");
+    writeStl(dir.file("gap.stl"), seamSphere(5.0, 32, 16, 1e-3), true);
+    const std::string msg = meshErrorOf([&] { loadMesh(dir.file("gap.stl")); });
+    EXPECT_NE(msg.find("is not closed"), std::string::npos) << msg;
+}
+
+TEST(MeshLoad, WeldWithinToleranceJoinsTheFirstKeptVertex)
+{
+    // Three vertices in a row, 0.6 tolerance apart: the middle joins the first, the last
+    // is 1.2 tolerances from the first and stays (no chaining).
+    TriangleMesh m;
+    const double tol = 1e-3;  // relative to the diagonal of the points' box, sqrt(2)
+    m.points = {Vec3d(0, 0, 0), Vec3d(0.6 * tol * std::sqrt(2.0), 0, 0), Vec3d(1.2 * tol * std::sqrt(2.0), 0, 0),
+                Vec3d(1, 1, 0), Vec3d(0, 1, 0)};
+    m.triangles = {{0, 3, 4}, {1, 3, 4}, {2, 3, 4}};
+    EXPECT_EQ(weldVertices(m, tol), 1u);
+    EXPECT_EQ(m.points.size(), 4u);
+    EXPECT_EQ(m.weldedNear, 1u);
+    EXPECT_EQ(m.triangles.size(), 3u);
+    EXPECT_EQ(m.triangles[0], m.triangles[1]);
+    EXPECT_NE(m.triangles[0], m.triangles[2]);
+}
+
 TEST(MeshLoad, InconsistentOrientationIsAMeshError)
 {
     TempDir dir("orient");

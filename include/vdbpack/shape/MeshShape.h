@@ -88,6 +88,9 @@ public:
     Vec3d fileCentroid() const;
     /// @return number of triangles read (after welding)
     size_t triangleCount() const;
+    /// @return vertices of the file welded to a neighbour within WELD_TOLERANCE of the
+    ///         mesh's size although not exactly equal (a seam a rounding error apart)
+    size_t weldedNearCount() const;
     /// @return number of triangles of the mesh the poses use (triangleCount() unless
     ///         resampled())
     size_t poseTriangleCount() const;

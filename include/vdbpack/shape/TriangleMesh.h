@@ -22,6 +22,9 @@ namespace vdbpack {
 struct TriangleMesh {
     std::vector<Vec3d> points;                       ///< vertex positions (mm)
     std::vector<std::array<uint32_t, 3>> triangles;  ///< vertex indices into @c points
+    /// Vertices that weldVertices() merged into another one within its tolerance although
+    /// their positions were not exactly equal (a seam written a rounding error apart).
+    size_t weldedNear = 0;
 
     /// @return the axis-aligned box (mm) of the vertices; a zero box for an empty mesh
     Bounds bounds() const;
@@ -39,8 +42,9 @@ struct MeshProperties {
 };
 
 /// Read a mesh file with assimp, merge all its meshes (with their node transforms
-/// applied), weld vertices by exact position, drop degenerate triangles, validate the
-/// surface and orient it outwards.
+/// applied), weld vertices that lie within WELD_TOLERANCE of the mesh's size of each other
+/// (counted in TriangleMesh::weldedNear when not exactly equal), drop degenerate
+/// triangles, validate the surface and orient it outwards.
 /// @param path       mesh file (STL ascii/binary, OBJ, PLY, ... anything assimp reads)
 /// @param unitScale  multiplies the file's coordinates to give mm (e.g. 1000 for metres), > 0
 /// @return a closed, consistently and outward oriented mesh (mm)
@@ -48,9 +52,19 @@ struct MeshProperties {
 ///         not manifold, inconsistently oriented or of (near) zero volume
 TriangleMesh loadMesh(const std::string& path, double unitScale = 1.0);
 
-/// Merge vertices with exactly equal positions and drop triangles that use one vertex
-/// twice. Unreferenced points are removed.
-void weldVertices(TriangleMesh& mesh);
+/// Relative tolerance of loadMesh()'s weld: vertices closer than this times the diagonal
+/// of the mesh's bounding box are one vertex (1e-6: 17 nm on a 10 mm pellet; a seam
+/// written with sin(2 pi) for 0 is 1e-15 apart, float rounding of an STL 1e-7).
+constexpr double WELD_TOLERANCE = 1e-6;
+
+/// Merge vertices with exactly equal positions and, with @a relativeTolerance > 0, those
+/// within that fraction of the bounding-box diagonal of another one (each vertex, in
+/// lexicographic order of position, joins the first kept vertex within reach, so the
+/// result does not depend on the file's vertex order beyond exact ties); drop triangles
+/// that then use one vertex twice. Unreferenced points are removed.
+/// @return the vertices merged within the tolerance that were not exactly equal (also
+///         added to @c mesh.weldedNear)
+size_t weldVertices(TriangleMesh& mesh, double relativeTolerance = 0.0);
 
 /// Check that @a mesh is non-empty, closed, manifold, consistently oriented and has a
 /// volume that is not (near) zero, and flip every triangle when the mesh is inside-out.
