@@ -9,6 +9,8 @@
 #include <vdbpack/shape/MeshShape.h>
 #include <vdbpack/shape/TriangleMesh.h>
 
+#include "shape/MeshTestUtil.h"
+
 #include <gtest/gtest.h>
 
 #include <tbb/parallel_for.h>
@@ -487,32 +489,9 @@ TEST(MeshLoad, OpenMeshIsAMeshError)
     EXPECT_THROW((MeshVessel{dir.file("open-cube.stl"), 1.0, 1.0}), MeshError);
 }
 
-/// A UV sphere whose seam is written twice, as a generator that computes every column of
-/// vertices from its angle does: the column at 2 pi is its own vertices, @a seamShift mm
-/// plus sin(2 pi) r sin(th) (a rounding error, about 1e-15 mm) away from the column at 0.
 static TriangleMesh seamSphere(double r, int nu, int nv, double seamShift)
 {
-    TriangleMesh m;
-    m.points.emplace_back(0, 0, -r);
-    for (int j = 1; j < nv; ++j) {
-        const double th = M_PI * j / nv;
-        for (int i = 0; i <= nu; ++i) {
-            const double ph = 2 * M_PI * i / nu;
-            m.points.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph) + (i == nu ? seamShift : 0.0),
-                                  -r * std::cos(th));
-        }
-    }
-    m.points.emplace_back(0, 0, r);
-    auto id = [&](int j, int i) { return uint32_t(1 + (j - 1) * (nu + 1) + i); };
-    const uint32_t top = uint32_t(m.points.size() - 1);
-    for (int i = 0; i < nu; ++i) m.triangles.push_back({0, id(1, i + 1), id(1, i)});
-    for (int j = 1; j < nv - 1; ++j)
-        for (int i = 0; i < nu; ++i) {
-            m.triangles.push_back({id(j, i), id(j, i + 1), id(j + 1, i + 1)});
-            m.triangles.push_back({id(j, i), id(j + 1, i + 1), id(j + 1, i)});
-        }
-    for (int i = 0; i < nu; ++i) m.triangles.push_back({top, id(nv - 1, i), id(nv - 1, i + 1)});
-    return m;
+    return vdbpack::test::uvSphereMesh(r, nu, nv, true, seamShift);
 }
 
 TEST(MeshLoad, SeamARoundingErrorApartIsWeldedAndCounted)

@@ -73,20 +73,24 @@ inline TriangleMesh octahedronMesh(double r)
 
 /// A UV sphere of radius r about the origin, vertices on the sphere: nu segments around
 /// z, nv bands from pole to pole (fans at the poles), 2 nu (nv - 1) triangles, outward
-/// oriented.
-inline TriangleMesh uvSphereMesh(double r, int nu, int nv)
+/// oriented. With @a seamTwice the seam column is written twice, as a generator that
+/// computes every column from its angle does: the column at 2 pi has its own vertices,
+/// @a seamShift mm (along y) plus sin(2 pi) r sin(th), a rounding error, from the one at 0.
+inline TriangleMesh uvSphereMesh(double r, int nu, int nv, bool seamTwice = false, double seamShift = 0.0)
 {
     TriangleMesh m;
+    const int columns = seamTwice ? nu + 1 : nu;
     m.points.emplace_back(0, 0, -r);
     for (int j = 1; j < nv; ++j) {
         const double th = M_PI * j / nv;
-        for (int i = 0; i < nu; ++i) {
+        for (int i = 0; i < columns; ++i) {
             const double ph = 2 * M_PI * i / nu;
-            m.points.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph), -r * std::cos(th));
+            m.points.emplace_back(r * std::sin(th) * std::cos(ph), r * std::sin(th) * std::sin(ph) + (i == nu ? seamShift : 0.0),
+                                  -r * std::cos(th));
         }
     }
     m.points.emplace_back(0, 0, r);
-    auto id = [&](int j, int i) { return uint32_t(1 + (j - 1) * nu + i % nu); };
+    auto id = [&](int j, int i) { return uint32_t(1 + (j - 1) * columns + (seamTwice ? i : i % nu)); };
     const uint32_t top = uint32_t(m.points.size() - 1);
     for (int i = 0; i < nu; ++i) m.triangles.push_back({0, id(1, i + 1), id(1, i)});
     for (int j = 1; j < nv - 1; ++j)
