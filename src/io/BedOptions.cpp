@@ -314,10 +314,14 @@ std::vector<GeometryType> makeShapeTypes()
         {"mesh", "Closed triangle mesh; body frame = the file's frame moved so that the centre of mass is at the origin",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the pellet (STL, OBJ, PLY, ...), relative to the bed file's folder"},
-          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)")},
+          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)"),
+          optionalKey("close_holes", "mm", Range::atLeast(0), 0.0,
+                      "holes of the surface up to this size across are closed with a patch (a triangle, or a fan "
+                      "about the hole's centre), said in run.json; a larger hole is refused with its size and place; "
+                      "0 = an open surface is refused")},
          {},
          [](const GeometrySpec& s, double sample) -> ShapePtr {
-             return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), sample);
+             return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), sample, s.number("close_holes", 0));
          }},
     };
 }

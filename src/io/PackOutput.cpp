@@ -109,7 +109,9 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
                             {"file_triangles", mesh->triangleCount()},
                             {"pose_triangles", mesh->poseTriangleCount()},
                             {"resampled", mesh->resampled()},
-                            {"vertices_welded_near", mesh->weldedNearCount()}};
+                            {"vertices_welded_near", mesh->weldedNearCount()},
+                            {"holes_closed", mesh->holesClosed()},
+                            {"hole_patch_area_mm2", mesh->holePatchArea()}};
         if (mesh->resampled()) m["volume_error"] = mesh->resampleVolumeError();
         else if (!mesh->resampleNote().empty()) m["why_not_resampled"] = mesh->resampleNote();
         meshes.push_back(m);

@@ -208,6 +208,8 @@ struct MeshShape::Impl {
     double radius = 0, radius2 = 0, minWidth = 0;
     size_t triangles = 0;  // of the file's mesh (after welding)
     size_t weldedNear = 0;  // vertices loadMesh() welded within its tolerance, not exactly equal
+    size_t holesClosed = 0;  // holes loadMesh() closed (close_holes), and the patches' area
+    double holePatchArea = 0;
     std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses (file's or resampled)
     std::unique_ptr<detail::BodyCrossings> body;  // the file's mesh: contains(), insideRuns()
     // Resampling (MeshShape::Resampling): the lattice it was decided for, whether the
@@ -310,7 +312,8 @@ Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double
 
 MeshShape::MeshShape(const std::string& path, double unitScale) : MeshShape(path, unitScale, 0.0) {}
 
-MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize) : mImpl(std::make_unique<Impl>())
+MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles)
+    : mImpl(std::make_unique<Impl>())
 {
     static std::atomic<uint64_t> meshes{0};
     Impl& m = *mImpl;
@@ -318,7 +321,7 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize
     m.id = ++meshes;
 
     // Read, check and move the mesh to its body frame (COM at the origin).
-    TriangleMesh mesh = loadMesh(path, unitScale);
+    TriangleMesh mesh = loadMesh(path, unitScale, closeHoles);
     const MeshProperties fileProps = meshProperties(mesh);
     m.fileCentroid = fileProps.centroid;
     for (Vec3d& p : mesh.points) p -= m.fileCentroid;
@@ -349,6 +352,8 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize
 
     m.triangles = mesh.triangles.size();
     m.weldedNear = mesh.weldedNear;
+    m.holesClosed = mesh.holesClosed;
+    m.holePatchArea = mesh.holePatchArea;
     m.body = std::make_unique<detail::BodyCrossings>(mesh.points, mesh.triangles, m.radius);
 
     // The poses: from the resampled mesh when the lattice is known and it is worth it.
@@ -384,6 +389,9 @@ std::string MeshShape::describe() const
     if (m.weldedNear > 0)
         os << "; " << m.weldedNear << (m.weldedNear == 1 ? " vertex" : " vertices")
            << " welded to a neighbour within " << WELD_TOLERANCE << " of its size";
+    if (m.holesClosed > 0)
+        os << "; " << m.holesClosed << (m.holesClosed == 1 ? " hole" : " holes") << " closed with patches of "
+           << m.holePatchArea << " mm^2 (" << 100.0 * m.holePatchArea / m.props.area << " % of the surface)";
     if (m.resampled) {
         os << "; poses from a resampled mesh of " << m.mesh->triangles.size() << " triangles (level set at h/"
            << RESAMPLE_FINENESS << " = " << m.voxelSize / RESAMPLE_FINENESS << " mm, volume error " << std::showpos
@@ -402,6 +410,8 @@ const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
 size_t MeshShape::triangleCount() const { return mImpl->triangles; }
 size_t MeshShape::weldedNearCount() const { return mImpl->weldedNear; }
+size_t MeshShape::holesClosed() const { return mImpl->holesClosed; }
+double MeshShape::holePatchArea() const { return mImpl->holePatchArea; }
 size_t MeshShape::poseTriangleCount() const { return mImpl->mesh->triangles.size(); }
 bool MeshShape::resampled() const { return mImpl->resampled; }
 double MeshShape::resampleVolumeError() const { return mImpl->volumeError; }

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <tuple>
 #include <unordered_map>
@@ -105,7 +106,99 @@ Bounds TriangleMesh::bounds() const
     return b;
 }
 
-TriangleMesh loadMesh(const std::string& path, double unitScale)
+namespace {
+
+/// The holes of a welded mesh: loops of the edges that belong to one triangle only, each
+/// in the direction a patch must run (against its neighbour's edge). Edges that do not
+/// chain into a loop are left out (validateMesh() reports the surface).
+struct Hole {
+    std::vector<uint32_t> loop;
+    double size = 0;               ///< largest distance between two of its vertices (mm)
+    Vec3d centre = Vec3d::Zero();  ///< mean of its vertices (mm)
+};
+
+std::vector<Hole> findHoles(const TriangleMesh& mesh)
+{
+    // Directed edges a -> b of the triangles; a boundary edge has no b -> a and its
+    // undirected edge only one triangle.
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (const auto& t : mesh.triangles)
+        for (int e = 0; e < 3; ++e) ++directed[{t[e], t[(e + 1) % 3]}];
+    std::multimap<uint32_t, uint32_t> next;  // the patch's edges b -> a
+    for (const auto& [edge, count] : directed)
+        if (count == 1 && !directed.count({edge.second, edge.first})) next.emplace(edge.second, edge.first);
+    std::vector<Hole> holes;
+    while (!next.empty()) {
+        Hole h;
+        auto it = next.begin();
+        const uint32_t start = it->first;
+        uint32_t at = start;
+        bool closed = false;
+        for (size_t guard = 0; guard <= mesh.points.size(); ++guard) {
+            it = next.find(at);
+            if (it == next.end()) break;
+            h.loop.push_back(at);
+            at = it->second;
+            next.erase(it);
+            if (at == start) {
+                closed = true;
+                break;
+            }
+        }
+        if (!closed || h.loop.size() < 3) continue;
+        for (uint32_t v : h.loop) h.centre += mesh.points[v];
+        h.centre /= double(h.loop.size());
+        for (size_t a = 0; a < h.loop.size(); ++a)
+            for (size_t b = a + 1; b < h.loop.size(); ++b)
+                h.size = std::max(h.size, (mesh.points[h.loop[a]] - mesh.points[h.loop[b]]).norm());
+        holes.push_back(std::move(h));
+    }
+    return holes;
+}
+
+std::string describeHole(const Hole& h)
+{
+    std::ostringstream os;
+    os << h.size << " mm across (" << h.loop.size() << " edges) at (" << h.centre.x() << ", " << h.centre.y() << ", "
+       << h.centre.z() << ") mm";
+    return os.str();
+}
+
+} // namespace
+
+void closeHoles(TriangleMesh& mesh, double maxSize, const std::string& name)
+{
+    std::vector<Hole> holes = findHoles(mesh);
+    if (holes.empty()) return;
+    const auto largest = std::max_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.size < b.size; });
+    if (!(largest->size <= maxSize)) {
+        std::ostringstream msg;
+        msg << quoted(name) << " has " << holes.size() << (holes.size() == 1 ? " hole" : " holes")
+            << " and the largest, " << describeHole(*largest) << ", is larger than close_holes = " << maxSize
+            << " mm; repair the mesh, or raise close_holes to " << largest->size << " mm if a patch there is acceptable";
+        throw MeshError(msg.str());
+    }
+    for (const Hole& h : holes) {
+        const size_t n = h.loop.size();
+        auto area = [&](uint32_t a, uint32_t b, uint32_t c) {
+            return 0.5 * (mesh.points[b] - mesh.points[a]).cross(mesh.points[c] - mesh.points[a]).norm();
+        };
+        if (n == 3) {
+            mesh.triangles.push_back({h.loop[0], h.loop[1], h.loop[2]});
+            mesh.holePatchArea += area(h.loop[0], h.loop[1], h.loop[2]);
+        } else {
+            const uint32_t c = uint32_t(mesh.points.size());
+            mesh.points.push_back(h.centre);
+            for (size_t k = 0; k < n; ++k) {
+                mesh.triangles.push_back({h.loop[k], h.loop[(k + 1) % n], c});
+                mesh.holePatchArea += area(h.loop[k], h.loop[(k + 1) % n], c);
+            }
+        }
+        ++mesh.holesClosed;
+    }
+}
+
+TriangleMesh loadMesh(const std::string& path, double unitScale, double closeHolesMm)
 {
     namespace fs = std::filesystem;
     if (!(unitScale > 0.0) || !std::isfinite(unitScale)) {
@@ -151,6 +244,7 @@ TriangleMesh loadMesh(const std::string& path, double unitScale)
     }
 
     weldVertices(mesh, WELD_TOLERANCE);
+    if (closeHolesMm > 0.0) closeHoles(mesh, closeHolesMm, path);
     validateMesh(mesh, path);
     return mesh;
 }
@@ -289,6 +383,13 @@ void validateMesh(TriangleMesh& mesh, const std::string& name)
         msg << quoted(name) << " is not closed: " << open
             << (open == 1 ? " edge belongs" : " edges belong")
             << " to only one triangle; vdbpack needs a closed (watertight) surface";
+        const std::vector<Hole> holes = findHoles(mesh);
+        if (!holes.empty()) {
+            const auto largest = std::max_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.size < b.size; });
+            msg << " (" << holes.size() << (holes.size() == 1 ? " hole" : " holes") << ", the largest "
+                << describeHole(*largest) << "; a mesh pellet's close_holes key, or voxelize's --close-holes, in mm, closes "
+                   "holes up to that size)";
+        }
         throw MeshError(msg.str());
     }
     if (nonManifold > 0) {

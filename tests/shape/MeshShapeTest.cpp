@@ -552,6 +552,62 @@ TEST(MeshLoad, WeldWithinToleranceJoinsTheFirstKeptVertex)
     EXPECT_NE(m.triangles[0], m.triangles[2]);
 }
 
+TEST(MeshLoad, OpenMeshNamesItsLargestHole)
+{
+    TempDir dir("open-hole");
+    TriangleMesh cube = makeBoxMesh(Vec3d(0, 0, 0), Vec3d(1, 1, 1));
+    cube.triangles.pop_back();
+    writeStl(dir.file("open-cube.stl"), cube, true);
+    const std::string msg = meshErrorOf([&] { loadMesh(dir.file("open-cube.stl")); });
+    // The missing triangle is half a face: its diagonal, sqrt 2, across.
+    EXPECT_NE(msg.find("(1 hole, the largest 1.41421 mm across (3 edges) at ("), std::string::npos) << msg;
+    EXPECT_NE(msg.find("close_holes"), std::string::npos) << msg;
+}
+
+TEST(MeshLoad, HolesUpToCloseHolesAreClosedToTheSolidsVolume)
+{
+    TempDir dir("close");
+    const TriangleMesh full = makeBoxMesh(Vec3d(0, 0, 0), Vec3d(2, 1, 1));
+    const double volume = meshProperties(full).volume;
+    ASSERT_NEAR(volume, 2.0, 1e-12);
+
+    // One triangle missing: patched by that triangle.
+    TriangleMesh one = full;
+    one.triangles.pop_back();
+    writeStl(dir.file("one.stl"), one, true);
+    const TriangleMesh a = loadMesh(dir.file("one.stl"), 1.0, 3.0);
+    EXPECT_EQ(a.holesClosed, 1u);
+    EXPECT_EQ(a.triangles.size(), full.triangles.size());
+    EXPECT_NEAR(meshProperties(a).volume, volume, 1e-9 * volume);
+
+    // A whole face missing (a loop of four edges): a fan about its centre.
+    TriangleMesh face = full;
+    face.triangles.pop_back();
+    face.triangles.pop_back();
+    writeStl(dir.file("face.stl"), face, true);
+    const TriangleMesh b = loadMesh(dir.file("face.stl"), 1.0, 3.0);
+    EXPECT_EQ(b.holesClosed, 1u);
+    EXPECT_EQ(b.triangles.size(), face.triangles.size() + 4);
+    EXPECT_NEAR(meshProperties(b).volume, volume, 1e-9 * volume);
+    const double missingArea = meshProperties(full).area - meshProperties(face).area;
+    EXPECT_NEAR(b.holePatchArea, missingArea, 1e-12);
+
+    const MeshShape shape(dir.file("face.stl"), 1.0, 0.1, 3.0);
+    EXPECT_EQ(shape.holesClosed(), 1u);
+    EXPECT_NEAR(shape.volume(), volume, 1e-9 * volume);
+    EXPECT_NE(shape.describe().find("1 hole closed with patches of"), std::string::npos) << shape.describe();
+
+    // A hole larger than close_holes: refused with its size and place, nothing closed.
+    const std::string msg = meshErrorOf([&] { loadMesh(dir.file("face.stl"), 1.0, 1.0); });
+    EXPECT_NE(msg.find("has 1 hole and the largest, 1.41421 mm across (4 edges) at ("), std::string::npos) << msg;
+    EXPECT_NE(msg.find("is larger than close_holes = 1 mm"), std::string::npos) << msg;
+    // A closed mesh is left as it is.
+    writeStl(dir.file("full.stl"), full, true);
+    const TriangleMesh c = loadMesh(dir.file("full.stl"), 1.0, 3.0);
+    EXPECT_EQ(c.holesClosed, 0u);
+    EXPECT_EQ(c.triangles.size(), full.triangles.size());
+}
+
 TEST(MeshLoad, InconsistentOrientationIsAMeshError)
 {
     TempDir dir("orient");

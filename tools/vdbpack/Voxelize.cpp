@@ -23,6 +23,7 @@ struct VoxelizeOptions {
     std::string bedFile;
     std::string meshFile;
     double meshScale = 1.0;
+    double closeHoles = 0.0;
     double voxelSize = 0;
     std::string output;
     std::string pellet;
@@ -101,7 +102,7 @@ int run(const VoxelizeOptions& o)
         if (h <= 0) throw Error("--voxel-size is required with --mesh (mm per voxel, > 0)");
         // Made for the lattice, as a bed's mesh pellet is: its poses may use a mesh
         // resampled for it.
-        shape = std::make_shared<MeshShape>(o.meshFile, o.meshScale, h);
+        shape = std::make_shared<MeshShape>(o.meshFile, o.meshScale, h, o.closeHoles);
         name = o.meshFile;
     }
 
@@ -143,6 +144,9 @@ Runner addVoxelizeCommand(CLI::App& app)
     auto mesh = sub->add_option("--mesh", o->meshFile, "voxelise this mesh file (STL, OBJ, PLY, ...) instead of a bed's pellet")->check(CLI::ExistingFile);
     bed->excludes(mesh);
     sub->add_option("--scale", o->meshScale, "unit scale of --mesh: file units times scale = mm")->needs(mesh);
+    sub->add_option("--close-holes", o->closeHoles, "close holes of --mesh up to this size (mm across); 0: refuse an open mesh")
+        ->check(CLI::NonNegativeNumber)
+        ->needs(mesh);
     sub->add_option("--voxel-size", o->voxelSize, "voxel edge in mm (default: the bed's grid.voxel_size)");
     sub->add_option("-o,--output", o->output, "write the voxelised bodies to this .vdb (its folder is created if needed)");
     sub->add_option("--pellet", o->pellet, "name of the pellet kind to voxelise (default: the first)")->needs(bed);

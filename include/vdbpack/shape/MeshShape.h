@@ -60,7 +60,8 @@ public:
     /// As MeshShape(path, unitScale), for a lattice of @a voxelSize mm per voxel: the
     /// poses use a resampled mesh when the file's mesh has more triangles than that
     /// lattice resolves (see Resampling above). @a voxelSize <= 0: the file's mesh.
-    MeshShape(const std::string& path, double unitScale, double voxelSize);
+    /// @a closeHoles > 0: holes up to that size (mm across) are closed (loadMesh()).
+    MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles = 0.0);
     ~MeshShape() override;
 
     std::string kind() const override { return "mesh"; }
@@ -91,6 +92,9 @@ public:
     /// @return vertices of the file welded to a neighbour within WELD_TOLERANCE of the
     ///         mesh's size although not exactly equal (a seam a rounding error apart)
     size_t weldedNearCount() const;
+    /// @return holes of the file closed with a patch (close_holes), and the patches' area (mm^2)
+    size_t holesClosed() const;
+    double holePatchArea() const;
     /// @return number of triangles of the mesh the poses use (triangleCount() unless
     ///         resampled())
     size_t poseTriangleCount() const;

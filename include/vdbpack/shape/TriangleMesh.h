@@ -25,6 +25,9 @@ struct TriangleMesh {
     /// Vertices that weldVertices() merged into another one within its tolerance although
     /// their positions were not exactly equal (a seam written a rounding error apart).
     size_t weldedNear = 0;
+    /// Holes closeHoles() filled, and the area (mm^2) of the patches it put in them.
+    size_t holesClosed = 0;
+    double holePatchArea = 0;
 
     /// @return the axis-aligned box (mm) of the vertices; a zero box for an empty mesh
     Bounds bounds() const;
@@ -50,7 +53,19 @@ struct MeshProperties {
 /// @return a closed, consistently and outward oriented mesh (mm)
 /// @throws MeshError naming the file when it is missing, unreadable, empty, not closed,
 ///         not manifold, inconsistently oriented or of (near) zero volume
-TriangleMesh loadMesh(const std::string& path, double unitScale = 1.0);
+/// @param closeHoles holes up to this size (mm, the largest distance between two of a
+///                   hole's boundary vertices) are closed (closeHoles()); 0: none
+TriangleMesh loadMesh(const std::string& path, double unitScale = 1.0, double closeHoles = 0.0);
+
+/// Close the holes of a welded mesh: every loop of edges that belong to one triangle only
+/// becomes a patch (a triangle for a loop of three edges, else a fan about the loop's
+/// centroid), oriented as its neighbours. Counts them in @c mesh.holesClosed and their
+/// area in @c mesh.holePatchArea. A mesh without such edges is left as it is.
+/// @param maxSize the largest hole closed (mm across, > 0)
+/// @param name    the file name used in error messages
+/// @throws MeshError naming @a name, the hole's size and place when a hole is larger
+///         than @a maxSize (nothing is closed then)
+void closeHoles(TriangleMesh& mesh, double maxSize, const std::string& name);
 
 /// Relative tolerance of loadMesh()'s weld: vertices closer than this times the diagonal
 /// of the mesh's bounding box are one vertex (1e-6: 17 nm on a 10 mm pellet; a seam
