@@ -198,6 +198,9 @@ auto guarded(Diagnostics& diag, const Origin& o, Make make) -> decltype(make())
 {
     auto report = [&](const std::string& what, bool meshError) {
         std::string key = keyNamedIn(what, o.type);
+        // A mesh's error names a key it suggests (close_holes) as well as those it is
+        // about: it belongs to that key only when the file sets it, else to the file.
+        if (meshError && !key.empty() && !o.lines->count(key)) key.clear();
         if (key.empty() && meshError) key = "file";
         auto it = key.empty() ? o.lines->end() : o.lines->find(key);
         const int line = it != o.lines->end() ? it->second : o.line;

@@ -273,6 +273,14 @@ TEST_F(BedBuildTest, OpenOrEmptyMeshIsReportedWithItsKey)
         "[grid]\nvoxel_size = 0.5\n\n[container]\ntype = \"mesh\"\nfile = \"open.stl\"\n\n"
         "[[pellets]]\nshape = \"sphere\"\ndiameter = 4\ncount = 4\n");
     expectContains(vessel, {"openvessel.toml:6: [container] file = \"", "open.stl\": ", "not closed"});
+    // close_holes: a hole larger than it is refused at that key with the hole's size; one
+    // within it is closed (the open cube lacks its top face, 10 mm across its diagonal).
+    const std::string small = loadError("smallclose.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"open.stl\"\nclose_holes = 5\ncount = 4\n");
+    expectContains(small, {"smallclose.toml:12: [pellets] 1 close_holes = 5: ", "14.1421 mm across", "larger than close_holes = 5 mm"});
+    const Bed closed = loadBedFile(write("close.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"open.stl\"\nclose_holes = 15\ncount = 4\n"));
+    EXPECT_NEAR(closed.population.kinds[0].shape->volume(), 1000.0, 1e-6);
 }
 
 TEST_F(BedBuildTest, OtherShapesAndABoxLoad)
@@ -331,7 +339,7 @@ TEST_F(BedBuildTest, EveryRowOfTheGeometryTablesBuildsItsOwnKind)
     // 1.8 mm pitch circle, 2 mm lobes) and a 20 mm vessel; meshes from data/meshes.
     const std::map<std::string, double> numbers = {
         {"diameter", 6}, {"height", 5}, {"hole_diameter", 1}, {"hole_count", 3}, {"pitch_radius", 1.8},
-        {"lobe_diameter", 2}, {"length", 5}, {"centre_radius", 0}, {"unit_scale", 1}, {"inner_diameter", 20},
+        {"lobe_diameter", 2}, {"length", 5}, {"centre_radius", 0}, {"unit_scale", 1}, {"close_holes", 0}, {"inner_diameter", 20},
         {"size_x", 20}, {"size_y", 10}, {"wall_thickness", 1}, {"base_thickness", 1}};
     const std::string mesh = VDBPACK_SOURCE_DIR "/data/meshes/cylinder-5x5.stl";
     auto specOf = [&](const detail::GeometryType& t) {
