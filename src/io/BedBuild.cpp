@@ -308,13 +308,17 @@ void checkAgainstContainer(BedDraft& d, const std::vector<ShapePtr>& shapes, Dia
     for (size_t i = 0; i < shapes.size(); ++i) {
         const PelletDraft& p = d.pellets[i];
         const double w = shapes[i]->minWidth();
+        // A mesh whose size suggests another unit: said with either error below.
+        std::string unit;
+        if (const auto* mesh = dynamic_cast<const MeshShape*>(shapes[i].get()))
+            if (const std::string hint = mesh->unitHint(); !hint.empty()) unit = "; " + hint;
         // Resolution: a pellet at least 8 voxels across.
         if (d.voxelSizeValid && w / h < MIN_VOXELS_ACROSS) {
             diag.add(d.optionLine("grid.voxel_size"), keyMessage("[grid]", "voxel_size", shortNumber(h),
                 "too coarse for pellet kind " + std::to_string(p.index) + " (" + quoteString(p.name) +
                 "): its smallest width " + mm(w) + " is only " + shortNumber(std::round(w / h * 10) / 10) +
                 " voxels across, at least " + std::to_string(MIN_VOXELS_ACROSS) +
-                " are needed; use voxel_size <= " + mm(w / MIN_VOXELS_ACROSS), optionHelp("grid", "voxel_size")));
+                " are needed; use voxel_size <= " + mm(w / MIN_VOXELS_ACROSS) + unit, optionHelp("grid", "voxel_size")));
         }
         // Fit: the smallest width must pass the largest free gap and the height.
         if (!(w < gap) || !(w < c.height())) {
@@ -322,7 +326,7 @@ void checkAgainstContainer(BedDraft& d, const std::vector<ShapePtr>& shapes, Dia
             diag.add(p.line, keyMessage(p.context(), "shape", quoteString(p.spec.type),
                 "the pellet does not fit the container: its smallest width " + mm(w) + " is not smaller than " +
                 (byGap ? "the largest free gap of the container (" + mm(std::round(gap * 100) / 100) + " across)"
-                       : "the container height (" + mm(c.height()) + ")")));
+                       : "the container height (" + mm(c.height()) + ")") + unit));
         }
     }
     if (b.population.fillHeight > c.height()) {

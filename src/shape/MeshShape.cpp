@@ -389,6 +389,7 @@ std::string MeshShape::describe() const
     if (m.weldedNear > 0)
         os << "; " << m.weldedNear << (m.weldedNear == 1 ? " vertex" : " vertices")
            << " welded to a neighbour within " << WELD_TOLERANCE << " of its size";
+    if (const std::string hint = unitHint(); !hint.empty()) os << "; " << hint;
     if (m.holesClosed > 0)
         os << "; " << m.holesClosed << (m.holesClosed == 1 ? " hole" : " holes") << " closed with patches of "
            << m.holePatchArea << " mm^2 (" << 100.0 * m.holePatchArea / m.props.area << " % of the surface)";
@@ -410,6 +411,19 @@ const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
 size_t MeshShape::triangleCount() const { return mImpl->triangles; }
 size_t MeshShape::weldedNearCount() const { return mImpl->weldedNear; }
+
+std::string MeshShape::unitHint() const
+{
+    const double size = mImpl->extent.maxCoeff();
+    std::ostringstream os;
+    if (size < 1.0) {
+        os << "the mesh is only " << size << " mm across: if its file is in metres, set unit_scale = 1000 "
+           << "(centimetres 10, inches 25.4)";
+    } else if (size > 1000.0) {
+        os << "the mesh is " << size << " mm across: if its file is in micrometres, set unit_scale = 0.001";
+    }
+    return os.str();
+}
 size_t MeshShape::holesClosed() const { return mImpl->holesClosed; }
 double MeshShape::holePatchArea() const { return mImpl->holePatchArea; }
 size_t MeshShape::poseTriangleCount() const { return mImpl->mesh->triangles.size(); }

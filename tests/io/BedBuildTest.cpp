@@ -6,6 +6,7 @@
 #include "io/BedOptions.h"
 
 #include <vdbpack/packing/Packer.h>
+#include <vdbpack/shape/MeshShape.h>
 
 using namespace vdbpack;
 using namespace vdbpack::test;
@@ -281,6 +282,26 @@ TEST_F(BedBuildTest, OpenOrEmptyMeshIsReportedWithItsKey)
     const Bed closed = loadBedFile(write("close.toml", std::string(COLUMN) +
         "\n[[pellets]]\nshape = \"mesh\"\nfile = \"open.stl\"\nclose_holes = 15\ncount = 4\n"));
     EXPECT_NEAR(closed.population.kinds[0].shape->volume(), 1000.0, 1e-6);
+}
+
+TEST_F(BedBuildTest, MeshInTheWrongUnitSaysWhichUnitScaleToSet)
+{
+    // A 12 mm cube written in metres (0.012 "mm"): the resolution error says why.
+    write("metres.stl", cubeStl(0.012));
+    const std::string msg = loadError("metres.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"metres.stl\"\ncount = 4\n");
+    expectContains(msg, {"too coarse for pellet kind 1", "the mesh is only 0.012 mm across: if its file is in metres, "
+                                                         "set unit_scale = 1000"});
+    // With the unit scale the same file loads, and a pellet of sensible size has no hint.
+    const Bed bed = loadBedFile(write("mm.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"metres.stl\"\nunit_scale = 1000\ncount = 4\n"));
+    const auto* mesh = dynamic_cast<const MeshShape*>(bed.population.kinds[0].shape.get());
+    ASSERT_NE(mesh, nullptr);
+    EXPECT_NEAR(mesh->volume(), 1728.0, 1e-3);
+    EXPECT_EQ(mesh->unitHint(), "");
+    // Micrometres: a 12 mm cube written as 12000.
+    const MeshShape big(write("microns.stl", cubeStl(12000.0)));
+    EXPECT_NE(big.unitHint().find("if its file is in micrometres, set unit_scale = 0.001"), std::string::npos) << big.unitHint();
 }
 
 TEST_F(BedBuildTest, OtherShapesAndABoxLoad)

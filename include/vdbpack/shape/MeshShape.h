@@ -92,6 +92,10 @@ public:
     /// @return vertices of the file welded to a neighbour within WELD_TOLERANCE of the
     ///         mesh's size although not exactly equal (a seam a rounding error apart)
     size_t weldedNearCount() const;
+    /// @return a hint when the mesh's size suggests that its file is in another unit than
+    ///         the unit scale makes of it (largest extent under 1 mm: metres, centimetres
+    ///         or inches; over 1000 mm: micrometres), naming the unit_scale to set; else ""
+    std::string unitHint() const;
     /// @return holes of the file closed with a patch (close_holes), and the patches' area (mm^2)
     size_t holesClosed() const;
     double holePatchArea() const;
