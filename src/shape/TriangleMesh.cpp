@@ -156,6 +156,12 @@ std::vector<Hole> findHoles(const TriangleMesh& mesh)
     return holes;
 }
 
+/// @return the largest of @a holes (not empty)
+const Hole& largestHole(const std::vector<Hole>& holes)
+{
+    return *std::max_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.size < b.size; });
+}
+
 std::string describeHole(const Hole& h)
 {
     std::ostringstream os;
@@ -170,12 +176,12 @@ void closeHoles(TriangleMesh& mesh, double maxSize, const std::string& name)
 {
     std::vector<Hole> holes = findHoles(mesh);
     if (holes.empty()) return;
-    const auto largest = std::max_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.size < b.size; });
-    if (!(largest->size <= maxSize)) {
+    const Hole& largest = largestHole(holes);
+    if (!(largest.size <= maxSize)) {
         std::ostringstream msg;
         msg << quoted(name) << " has " << holes.size() << (holes.size() == 1 ? " hole" : " holes")
-            << " and the largest, " << describeHole(*largest) << ", is larger than close_holes = " << maxSize
-            << " mm; repair the mesh, or raise close_holes to " << largest->size << " mm if a patch there is acceptable";
+            << " and the largest, " << describeHole(largest) << ", is larger than close_holes = " << maxSize
+            << " mm; repair the mesh, or raise close_holes to " << largest.size << " mm if a patch there is acceptable";
         throw MeshError(msg.str());
     }
     for (const Hole& h : holes) {
@@ -385,9 +391,8 @@ void validateMesh(TriangleMesh& mesh, const std::string& name)
             << " to only one triangle; vdbpack needs a closed (watertight) surface";
         const std::vector<Hole> holes = findHoles(mesh);
         if (!holes.empty()) {
-            const auto largest = std::max_element(holes.begin(), holes.end(), [](const Hole& a, const Hole& b) { return a.size < b.size; });
             msg << " (" << holes.size() << (holes.size() == 1 ? " hole" : " holes") << ", the largest "
-                << describeHole(*largest) << "; a mesh pellet's close_holes key, or voxelize's --close-holes, in mm, closes "
+                << describeHole(largestHole(holes)) << "; a mesh pellet's close_holes key, or voxelize's --close-holes, in mm, closes "
                    "holes up to that size)";
         }
         throw MeshError(msg.str());
