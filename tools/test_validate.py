@@ -83,7 +83,7 @@ class AgainstPhysics(unittest.TestCase):
         inside = str(validate.REPO / "build" / "bin" / "vdbpack")
         self.assertEqual(validate.shown_command(f"tools/validate.py --vdbpack {inside} --work=/scratch/w --jobs 2"),
                          "tools/validate.py --vdbpack build/bin/vdbpack --work=OUTSIDE/w --jobs 2")
-        self.assertEqual(validate.shown_command("tools/validate.py --vdbpack /work/scratch/vp-main"),
+        self.assertEqual(validate.shown_command("tools/validate.py --vdbpack /elsewhere/vp-main"),
                          "tools/validate.py --vdbpack OUTSIDE/vp-main")
 
     def test_shown_path_is_relative_inside_the_repository(self):
