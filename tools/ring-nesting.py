@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""How much can rings nest into each other's holes? Two checks behind docs/engine.md
-("Where the beds still miss"). Needs numpy: run it with Debian's /usr/bin/python3.
+"""How much can rings nest into each other's holes? Checks behind docs/history.md
+(the ring entries of 2026-12-18). Needs numpy: run it with Debian's /usr/bin/python3.
 
   tools/ring-nesting.py seat HOLE_MM [--diameter D] [--height H]
       Ring B, tilted, comes down on ring A lying flat. How much lower can B's centre of
@@ -20,7 +20,7 @@
       shapes, Monte Carlo), and for every ring whose hole a neighbour fills by more than
       1 %, whether that neighbour also overlaps the ring's solid. A rigid-body solver with
       triangle-mesh contacts lets pellets interpenetrate; this tells an edge held in a hole
-      from a pellet sunk into another (docs/engine.md, "What the beds show").
+      from a pellet sunk into another (docs/history.md, 2026-12-18).
 
   tools/ring-nesting.py accounting TABLE1.csv [--samples N]
       For the ring beds of a Table 1 file (data/reference/caulkin2009-table1.csv: measured,
