@@ -46,6 +46,9 @@ if(Python3_Interpreter_FOUND)
   # The one-way layers (docs/architecture.md): the check itself, and its tests.
   add_test(NAME check_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layers.py)
   add_test(NAME check_layers_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_check_layers.py)
+  # No committed doc or example names a path of one machine (tools/check-paths.py), and its tests.
+  add_test(NAME check_paths COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-paths.py --root ${PROJECT_SOURCE_DIR})
+  add_test(NAME check_paths_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_check_paths.py)
 else()
   message(WARNING "Python 3.11 not found: the tools/validate.py tests are not run")
 endif()
