@@ -43,6 +43,9 @@ gtest_discover_tests(vdbpack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 find_package(Python3 3.11 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME validate_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_validate.py)
+  # The tools' shared package (tools/vdbpack_tools), its analyses through this build's binary.
+  add_test(NAME vdbpack_tools_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_vdbpack_tools.py)
+  set_tests_properties(vdbpack_tools_py PROPERTIES ENVIRONMENT "VDBPACK_BINARY=$<TARGET_FILE:vdbpack_cli>")
   # The one-way layers (docs/architecture.md): the check itself, and its tests.
   add_test(NAME check_layers COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/check-layers.py)
   add_test(NAME check_layers_py COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/test_check_layers.py)

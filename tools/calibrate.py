@@ -27,23 +27,19 @@ two agree). Exit codes 3 and 4 of a pack are kept and flagged; any other failure
 """
 
 import argparse
-import importlib.util
-import json
 import math
-import os
 import shlex
 import statistics
-import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from datetime import datetime
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
-_spec = importlib.util.spec_from_file_location("validate", Path(__file__).with_name("validate.py"))
-validate = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(validate)
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from vdbpack_tools.paths import REPO, shown_command  # noqa: E402
+from vdbpack_tools.reference import DataError, table1  # noqa: E402
+from vdbpack_tools.report import fmt, git_commit, pm, svg_plot, table, write_atomic  # noqa: E402
+from vdbpack_tools.run import VdbpackError, add_run_options, check_binary, prepare_bed, read_output, run_packs  # noqa: E402
 
 ROUND = 0.05  # the chosen value is a multiple of this
 
@@ -63,10 +59,10 @@ def parse_args():
     p.add_argument("--replicates", type=int, default=4, help="seeds 1..N per value (default 4)")
     p.add_argument("--resolution", type=float, default=0.5, help="voxel size of the scan, mm")
     p.add_argument("--confirm", type=float, help="voxel size to confirm the chosen value at, mm")
-    validate.add_run_options(p, "calibration")
+    add_run_options(p, "calibration")
     a = p.parse_args()
     try:
-        a.values = sorted({float(v) for v in validate.csv_list(a.values)})
+        a.values = sorted({float(v) for v in a.values.split(",") if v.strip()})
     except ValueError:
         die(f"--values {a.values!r}: not a comma list of numbers")
     if len(a.values) < 2:
@@ -83,10 +79,12 @@ def parse_args():
             die(f"--set {s!r}: expected SECTION.KEY=VALUE")
         if s.split("=")[0] in (a.knob, "grid.voxel_size", "analysis.slice"):
             die(f"--set {s!r}: that key is set by the calibration itself")
-    a.vdbpack = os.path.abspath(a.vdbpack)
-    if not (os.path.isfile(a.vdbpack) and os.access(a.vdbpack, os.X_OK)):
-        die(f"no vdbpack binary at {a.vdbpack}: build it with tools/setup.sh, or pass --vdbpack PATH")
-    if a.bed not in validate.REFERENCE:
+    try:
+        a.vdbpack = check_binary(a.vdbpack)
+        a.reference = table1()
+    except (VdbpackError, DataError) as e:
+        die(e)
+    if a.bed not in a.reference:
         die(f"bed {a.bed!r} has no measured value in data/reference/caulkin2009-table1.csv")
     return a
 
@@ -100,7 +98,10 @@ def slice_voxels(h):
 
 
 def plan(args, work, part, h, value):
-    bed, extra, _ = validate.prepare_bed(args.bed, h, work, args.set)
+    try:
+        bed, extra, _ = prepare_bed(args.bed, h, work, args.set)
+    except (VdbpackError, DataError) as e:
+        die(e)
     runs = []
     for seed in range(1, args.replicates + 1):
         folder = f"{part}/{h:g}/{value:g}/seed-{seed}"
@@ -112,23 +113,19 @@ def plan(args, work, part, h, value):
 
 
 def execute(runs, work, args):
-    todo = [r for r in runs if not (args.reuse and validate.is_current(r, work, r["bed_text"]))]
+    """Pack the runs (reusing finished ones with --reuse) and read their results into them."""
+    def done(run, how):
+        s = read_output(work / run["dir"], radial=False)["summary"]
+        print(f"{args.knob}={run['value']:g} seed {run['seed']} at {run['res']:g} mm: bulk {s['bulk_voidage']:.4f}"
+              + (f" ({how})" if how else ""), file=sys.stderr)
 
-    def pack(run):
-        proc = subprocess.run(run["argv"], capture_output=True, text=True)
-        if proc.returncode not in (0, 3, 4):
-            tail = "\n".join(proc.stderr.strip().splitlines()[-15:])
-            die(f"pack failed with exit code {proc.returncode}:\n  {run['command']}\n{tail}")
-        s = json.loads((work / run["dir"] / "summary.json").read_text())
-        print(f"{args.knob}={run['value']:g} seed {run['seed']} at {run['res']:g} mm: bulk {s['bulk_voidage']:.4f}",
-              file=sys.stderr)
-
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        list(pool.map(pack, todo))
-    for r in runs:
-        r["summary"] = json.loads((work / r["dir"] / "summary.json").read_text())
-        r["run"] = json.loads((work / r["dir"] / "run.json").read_text())
-    return len(todo)
+    try:
+        packed, _ = run_packs(runs, work, args.jobs, args.reuse, done)
+        for r in runs:
+            r.update(read_output(work / r["dir"], radial=False))
+    except VdbpackError as e:
+        die(e)
+    return packed
 
 
 def stats(runs):
@@ -165,7 +162,7 @@ def main():
     started = time.monotonic()
     args = parse_args()
     work, output = Path(args.work).absolute(), Path(args.output).absolute()
-    ref = validate.REFERENCE[args.bed]
+    ref = args.reference[args.bed]
     target = ref["measured_bulk_voidage"]
     scan = [r for v in args.values for r in plan(args, work, "scan", args.resolution, v)]
     packed = execute(scan, work, args)
@@ -178,7 +175,7 @@ def main():
         env = statistics.fmean(r["summary"]["structure"]["envelope_solid_share"] for r in runs)
         lean = statistics.fmean(r["summary"]["structure"]["tilt"]["share_50_70"] for r in runs)
         rows.append([f"{v:g}", " ".join(f"{r['summary']['bulk_voidage']:.3f}" for r in runs),
-                     validate.pm(mean, sd), validate.fmt(se, 3), f"{100 * (mean - target) / target:+.1f} %",
+                     pm(mean, sd), fmt(se, 3), f"{100 * (mean - target) / target:+.1f} %",
                      f"{env:.3f}", f"{100 * lean:.0f} %", f"{cpu:.0f}"])
     value, how = choose(points, target)
     confirm_rows, confirm = [], None
@@ -189,12 +186,12 @@ def main():
             rs = [r for r in runs if r["res"] == h]
             mean, sd, se = stats(rs)
             confirm_rows.append([f"{h:g}", " ".join(f"{r['summary']['bulk_voidage']:.3f}" for r in rs),
-                                 validate.pm(mean, sd), validate.fmt(se, 3), f"{100 * (mean - target) / target:+.1f} %",
+                                 pm(mean, sd), fmt(se, 3), f"{100 * (mean - target) / target:+.1f} %",
                                  f"{statistics.median(r['run']['cpu_seconds'] for r in rs):.0f}"])
             confirm = (confirm or {}) | {h: mean}
 
     knob = args.knob.split(".", 1)[1]
-    svg = validate.svg_plot(f"{args.bed.upper()}: bulk voidage against {knob}", f"{knob}",
+    svg = svg_plot(f"{args.bed.upper()}: bulk voidage against {knob}", f"{knob}",
                             "bulk voidage (-)",
                             [{"label": f"{args.resolution:g} mm, mean of {args.replicates}", "marker": True,
                               "x": [p[0] for p in points], "y": [p[1] for p in points],
@@ -204,12 +201,12 @@ def main():
                             (args.values[0] - 0.1 * (args.values[-1] - args.values[0]),
                              args.values[-1] + 0.1 * (args.values[-1] - args.values[0])),
                             (min(min(p[1] for p in points), target) - 0.02, max(max(p[1] for p in points), target) + 0.02))
-    invocation = validate.shown_command(shlex.join(sys.argv))
+    invocation = shown_command(shlex.join(sys.argv))
     default = current_default(args.knob)
     lines = [f"# Calibration of `{args.knob}` on {args.bed.upper()}", "",
              "Generated by `tools/calibrate.py`: do not edit, rerun the command to regenerate.", "",
              f"- command: `{invocation}`",
-             f"- commit {validate.git_commit()}; date {datetime.now().astimezone():%Y-%m-%d %H:%M %Z}; "
+             f"- commit {git_commit()}; date {datetime.now().astimezone():%Y-%m-%d %H:%M %Z}; "
              f"{packed} packs run, {time.monotonic() - started:.0f} s wall",
              f"- bed: `data/beds/{args.bed}.toml` ({ref['shape']}, {ref['pellet_diameter_mm']} x "
              f"{ref['pellet_height_mm']} mm, column {ref['column_inner_diameter_mm']} mm), measured bulk "
@@ -228,7 +225,7 @@ def main():
              "clean rigid-body pour of its pellets gives (0.382, data/reference/bullet), so the fit is one "
              "to physics as much as to the experiment.", "",
              f"## Scan at {args.resolution:g} mm", ""]
-    lines += validate.table([knob, "bulk per seed", "bulk mean ± sd", "standard error", "vs measured",
+    lines += table([knob, "bulk per seed", "bulk mean ± sd", "standard error", "vs measured",
                              "envelope solid share", "bulk tilted 50-70°", "cpu s (median)"], rows)
     lines += [f"![scan](calibration/scan.svg)", "",
               f"**Chosen: {knob} = {value:g}** ({how}).", ""]
@@ -238,12 +235,12 @@ def main():
                   + ("the chosen value." if same else "**not** the chosen value; set it in PackParams.h."), ""]
     if confirm_rows:
         lines += [f"## Confirmation with {knob} = {value:g}", ""]
-        lines += validate.table(["voxel mm", "bulk per seed", "bulk mean ± sd", "standard error", "vs measured",
+        lines += table(["voxel mm", "bulk per seed", "bulk mean ± sd", "standard error", "vs measured",
                                  "cpu s (median)"], confirm_rows)
         d = confirm[args.confirm] - confirm[args.resolution]
         lines += [f"{args.confirm:g} mm against {args.resolution:g} mm: {d:+.3f}.", ""]
-    validate.write_atomic(output.parent / "calibration" / "scan.svg", svg)
-    validate.write_atomic(output, "\n".join(lines))
+    write_atomic(output.parent / "calibration" / "scan.svg", svg)
+    write_atomic(output, "\n".join(lines))
     print(f"calibrate: chose {knob} = {value:g}; wrote {output}", file=sys.stderr)
 
 

@@ -33,13 +33,15 @@
 """
 
 import argparse
-import csv
-import json
 import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from vdbpack_tools.reference import DataError, table1  # noqa: E402
+from vdbpack_tools.run import VdbpackError, read_output, read_poses  # noqa: E402
 
 
 def die(message):
@@ -106,9 +108,9 @@ def bed(args):
     for folder in map(Path, args.run_dirs):
         try:
             spec = tomllib.loads((folder / "bed.toml").read_text())
-            summary = json.loads((folder / "summary.json").read_text())
-            rows = list(csv.DictReader((folder / "pellets.csv").open()))
-        except (OSError, ValueError) as e:
+            summary = read_output(folder, radial=False)["summary"]
+            rows = read_poses(folder / "pellets.csv")
+        except (OSError, ValueError, VdbpackError) as e:
             die(f"{folder}: {e} (expected a vdbpack pack output folder with bed.toml, summary.json, pellets.csv)")
         kinds = spec.get("pellets", [])
         if len(kinds) != 1 or kinds[0].get("shape") != "ring":
@@ -148,10 +150,12 @@ def overlap(args):
     if not (0 <= r < R and H > 0):
         die(f"need 0 <= hole ({args.hole} mm) < diameter ({args.diameter} mm) and a height > 0 ({args.height} mm)")
     try:
-        rows = list(csv.DictReader(open(args.poses)))
+        rows = read_poses(args.poses)
         pos = np.array([[float(t[c]) for c in ("x_mm", "y_mm", "z_mm")] for t in rows])
         rot = [rotation(np.array([float(t[c]) for c in ("qw", "qx", "qy", "qz")])) for t in rows]
-    except (OSError, KeyError, ValueError) as e:
+    except VdbpackError as e:
+        die(str(e))
+    except (KeyError, ValueError) as e:
         die(f"{args.poses}: {e!r} (expected a pose table with columns x_mm,y_mm,z_mm,qw,qx,qy,qz)")
     if len(rows) < 2:
         die(f"{args.poses}: needs at least two pellets")
@@ -198,11 +202,13 @@ def overlap(args):
 
 def accounting(args):
     try:
-        rows = {r["bed"]: r for r in csv.DictReader(open(args.table))}
+        rows = {r["bed"]: r for r in table1(args.table).values()}
         cols = {"measured": "measured_bulk_voidage", "DigiPac": "digipac_bulk_voidage", "DigiCGP": "digicgp_bulk_voidage"}
         beds = {b: (float(r["pellet_diameter_mm"]), float(r["pellet_height_mm"]), int(r["hole_count"]),
                     float(r["hole_diameter_mm"]), {k: float(r[c]) for k, c in cols.items()}) for b, r in rows.items()}
-    except (OSError, KeyError, ValueError) as e:
+    except DataError as e:
+        die(str(e))
+    except (KeyError, ValueError) as e:
         die(f"{args.table}: {e!r} (expected the columns of data/reference/caulkin2009-table1.csv)")
     solid = [b for b, v in beds.items() if v[2] == 0]
     rings = [b for b, v in beds.items() if v[2] == 1 and v[3] > 0]

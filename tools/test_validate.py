@@ -79,17 +79,6 @@ class AgainstPhysics(unittest.TestCase):
         self.assertAlmostEqual(validate.radial_rms(ours, rigid), 0.03, places=12)
         self.assertAlmostEqual(validate.radial_rms(rigid, rigid), 0.0, places=12)
 
-    def test_shown_command_names_no_path_of_one_machine(self):
-        inside = str(validate.REPO / "build" / "bin" / "vdbpack")
-        self.assertEqual(validate.shown_command(f"tools/validate.py --vdbpack {inside} --work=/scratch/w --jobs 2"),
-                         "tools/validate.py --vdbpack build/bin/vdbpack --work=OUTSIDE/w --jobs 2")
-        self.assertEqual(validate.shown_command("tools/validate.py --vdbpack /elsewhere/vp-main"),
-                         "tools/validate.py --vdbpack OUTSIDE/vp-main")
-
-    def test_shown_path_is_relative_inside_the_repository(self):
-        self.assertEqual(validate.shown_path(validate.REPO / "build" / "validation" / "index.json"),
-                         "build/validation/index.json")
-        self.assertEqual(validate.shown_path("/elsewhere/index.json"), "/elsewhere/index.json")
 
 if __name__ == "__main__":
     unittest.main()

@@ -38,24 +38,27 @@ is the same bed file (a rebuilt vdbpack is not detected).
 """
 
 import argparse
-import csv
-import html
 import json
 import math
 import os
 import platform
 import shlex
 import statistics
-import subprocess
 import sys
-import threading
 import time
 import tomllib
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from datetime import datetime
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from vdbpack_tools.paths import REPO, shown_command, shown_path  # noqa: E402,F401 (REPO: for the tests)
+from vdbpack_tools.reference import BLENDER_RUNS, BULLET_RUNS, DataError, pose_table, table1  # noqa: E402
+from vdbpack_tools.report import (PALETTE, fmt, fpct, git_commit, mean_sd, pct, pm, svg_plot, table,  # noqa: E402
+                                  write_atomic, yn)
+from vdbpack_tools.run import (VdbpackError, add_run_options, analyze_poses, check_binary, is_current,  # noqa: E402
+                               prepare_bed, read_output, run_packs)
+from vdbpack_tools import reference  # noqa: E402
+
 HC_BEDS = ["hc1", "hc2", "hc3", "hc4", "hc5"]
 SHELL_BEDS = ["ca3", "ca4", "ta1", "ta2", "oa1", "oa2"]
 SPHERE_BEDS = ["spheres-dd3", "spheres-dd5", "spheres-dd10"]
@@ -70,45 +73,31 @@ MEAN_BEDS = [b for b in HC_BEDS if b not in OUT_OF_MEAN]
 # Rigid-body reference beds measured with our analysis (data/reference/blender/README.md):
 # (run, bed file, contact model). HC1's hull run is the like-for-like reference of our solid
 # cylinders; the mesh runs share the rings' contact model.
-RIGID_BODY = [("HC1_n180_s1", "hc1", "convex hull"), ("HC1mesh_n180_s1", "hc1", "triangle mesh"),
-              ("HC1mesh_n180_s2", "hc1", "triangle mesh"), ("HC4_n205_s1", "hc4", "triangle mesh")]
+RIGID_BODY = BLENDER_RUNS
 # Rigid-body beds with clean contacts (data/reference/bullet/README.md: Bullet, every pellet a
 # convex prism or a compound of convex ring sectors, friction 0.5, no taps): per bed, its runs.
 # The like-for-like physics reference of every bed's structure, solid and ring alike.
-RIGID_BODY_CLEAN = {"hc1": ["HC1_n180_s1", "HC1_n180_s2", "HC1_n180_s3"], "hc2": ["HC2_n180_s1", "HC2_n180_s2"],
-                    "hc3": ["HC3_n190_s1", "HC3_n190_s2"], "hc4": ["HC4_n205_s1", "HC4_n205_s2", "HC4_n205_s3"]}
+RIGID_BODY_CLEAN = {b: BULLET_RUNS[b] for b in ("hc1", "hc2", "hc3", "hc4")}
 # The comparison against physics: per bed, its coarse voxel size (about 20-25 voxels per
 # d_pv, the resolution users run) and the clean rigid-body pours of the same pellets in
 # data/reference/bullet (README there; friction 0.5, untapped). Every figure of both is
 # measured on the pose table voxelised at PHYSICS_H.
 PHYSICS = {
-    "spheres-dd3": (0.4, ["SPH3_n45_s1", "SPH3_n45_s2", "SPH3_n45_s3"]),
-    "spheres-dd5": (0.4, ["SPH5_n130_s1", "SPH5_n130_s2", "SPH5_n130_s3"]),
-    "spheres-dd10": (0.4, ["SPH10_n560_s1", "SPH10_n560_s2", "SPH10_n560_s3"]),
-    "hc1": (0.5, RIGID_BODY_CLEAN["hc1"]),
-    "hc4": (0.5, RIGID_BODY_CLEAN["hc4"]),
-    "ta1": (0.4, ["TA1_n400_s1", "TA1_n400_s2", "TA1_n400_s3"]),
+    "spheres-dd3": (0.4, BULLET_RUNS["spheres-dd3"]),
+    "spheres-dd5": (0.4, BULLET_RUNS["spheres-dd5"]),
+    "spheres-dd10": (0.4, BULLET_RUNS["spheres-dd10"]),
+    "hc1": (0.5, BULLET_RUNS["hc1"]),
+    "hc4": (0.5, BULLET_RUNS["hc4"]),
+    "ta1": (0.4, BULLET_RUNS["ta1"]),
 }
 PHYSICS_H = 0.2
 PHYSICS_RMS_RANGE = (0.1, 3.0)  # d_pv from the wall over which the radial profiles are compared
 COLOURS = {"cgp": "#1f77b4", "walk": "#d62728"}
-PALETTE = ["#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"]
-
-
-class Failure(Exception):
-    """A pack that failed: the validation stops."""
 
 
 def die(message):
     print(f"validate: error: {message}", file=sys.stderr)
     sys.exit(1)
-
-
-def write_atomic(path, text):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
 
 
 def csv_list(text, valid=None, what="value"):
@@ -139,18 +128,6 @@ def parse_sizes(text):
     if not sizes or min(sizes) <= 0:
         die("--study-sizes: voxel sizes must be > 0")
     return sizes
-
-
-def add_run_options(p, name):
-    """The options every packing tool of tools/ shares: parallel packs, run folders under
-    build/<name>, the report docs/<name>.md, reuse, the binary, extra overrides."""
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel packs")
-    p.add_argument("--work", default=str(REPO / "build" / name), help="run folders")
-    p.add_argument("--output", default=str(REPO / "docs" / f"{name}.md"), help="report")
-    p.add_argument("--reuse", action="store_true", help="skip runs already done with the same command")
-    p.add_argument("--vdbpack", default=str(REPO / "build" / "bin" / "vdbpack"), help="the vdbpack binary")
-    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                   help="extra override passed to every pack (repeatable)")
 
 
 def parse_args():
@@ -193,45 +170,10 @@ def parse_args():
 # ---------------------------------------------------------------- planning and running
 
 def bed_file(bed):
-    path = REPO / "data" / "beds" / f"{bed}.toml"
-    if not path.is_file():
-        die(f"bed file {path} not found")
-    return path
-
-
-def prepare_bed(bed, h, work, user_sets):
-    """The bed file and extra overrides to pack `bed` at voxel size h, with notes."""
-    path = bed_file(bed)
-    text = path.read_text()
-    spec = tomllib.loads(text)
-    box = spec["container"]
-    extra, notes = [f"grid.voxel_size={h:g}"], []
-    thin = [k for k in ("wall_thickness", "base_thickness") if box.get(k, 0.6) < h]
-    if thin:
-        if "file" in box or any("file" in p for p in spec.get("pellets", [])):
-            die(f"{bed}: voxel size {h:g} mm exceeds the container's {thin[0]}, and a bed "
-                "with mesh files cannot be copied to thicken it")
-        lines, section, header = text.splitlines(), None, None
-        for i, line in enumerate(lines):
-            if line.strip().startswith("["):
-                section = line.split("#")[0].strip()
-                header = i if section == "[container]" else header
-            key = line.split("=")[0].strip()
-            if section == "[container]" and key in thin:
-                lines[i] = f"{key} = {h:g}  # validate.py: raised to one voxel"
-                thin.remove(key)
-        lines[header + 1:header + 1] = [f"{k} = {h:g}  # validate.py: one voxel" for k in thin]
-        path = work / f"{h:g}" / bed / "bed.toml"
-        write_atomic(path, "\n".join(lines) + "\n")
-        notes.append(f"container wall and base thickened to {h:g} mm in a copy of the bed file, "
-                     f"{path.relative_to(work)} (outside the packing space)")
-    rings = spec.get("analysis", {}).get("rings", 50)
-    if box.get("type") == "column" and not any(s.startswith("analysis.rings=") for s in user_sets):
-        radius = box["inner_diameter"] / 2
-        if radius / rings < h:
-            extra.append(f"analysis.rings={math.floor(radius / h + 1e-9)}")
-            notes.append(f"{extra[-1]} ({rings} rings would be narrower than a voxel)")
-    return path, extra, notes
+    try:
+        return reference.bed_file(bed)
+    except DataError as e:
+        die(e)
 
 
 def plan_runs(beds, modes, sizes, args, work, adaptations):
@@ -240,7 +182,10 @@ def plan_runs(beds, modes, sizes, args, work, adaptations):
     for bed in beds:
         for size in sizes:
             h = size if size is not None else tomllib.loads(bed_file(bed).read_text())["grid"]["voxel_size"]
-            path, extra, notes = prepare_bed(bed, h, work, args.set)
+            try:
+                path, extra, notes = prepare_bed(bed, h, work, args.set)
+            except VdbpackError as e:
+                die(e)
             text = path.read_text()
             if notes:
                 adaptations[(bed, h)] = notes
@@ -256,59 +201,17 @@ def plan_runs(beds, modes, sizes, args, work, adaptations):
     return runs
 
 
-def is_current(run, work, bed_text=None):
-    """True when the run folder holds the results of this run's command (and bed file)."""
-    folder = work / run["dir"]
-    try:
-        done = json.loads((folder / "run.json").read_text())
-    except (OSError, ValueError):
-        return False
-    if not (folder / "summary.json").is_file() or done.get("command_line") != run["command"]:
-        return False
-    return bed_text is None or (folder / "bed.toml").read_text() == bed_text
-
-
 def execute(runs, work, args):
     """Pack every run (reusing finished ones with --reuse); stop everything on a failure."""
-    todo = [r for r in runs if not (args.reuse and is_current(r, work, r["bed_text"]))]
-    for r in runs:
-        if r not in todo:
-            progress(r, work, "reused")
-    live, lock, failed = set(), threading.Lock(), threading.Event()
-
-    def pack(run):
-        with lock:  # no new pack once the validation is stopping
-            if failed.is_set():
-                return run
-            proc = subprocess.Popen(run["argv"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-            live.add(proc)
-        _, err = proc.communicate()
-        with lock:
-            live.discard(proc)
-        if proc.returncode not in (0, 3, 4) and not failed.is_set():
-            tail = "\n".join(err.strip().splitlines()[-15:])
-            raise Failure(f"pack failed with exit code {proc.returncode}:\n  {run['command']}\n{tail}")
-        return run
-
-    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
-        futures = [pool.submit(pack, r) for r in todo]
-        try:
-            for future in as_completed(futures):
-                progress(future.result(), work, "")
-        except (Failure, KeyboardInterrupt) as e:
-            for f in futures:
-                f.cancel()
-            with lock:
-                failed.set()
-                for proc in live:
-                    proc.terminate()
-            die(e if isinstance(e, Failure) else "interrupted")
-    return len(todo), len(runs) - len(todo)
+    try:
+        return run_packs(runs, work, args.jobs, args.reuse, lambda run, how: progress(run, work, how))
+    except VdbpackError as e:
+        die(e)
 
 
 def progress(run, work, how):
-    done = json.loads((work / run["dir"] / "run.json").read_text())
-    summary = json.loads((work / run["dir"] / "summary.json").read_text())
+    out = read_output(work / run["dir"], radial=False)
+    done, summary = out["run"], out["summary"]
     flag = "" if done["stopped"] == "complete" else f", stopped: {done['stopped']}"
     print(f"{run['bed']} {run['mode']} seed {run['seed']} at {run['res']:g} mm: bulk "
           f"{summary['bulk_voidage']:.4f}, wall {done['wall_seconds']:.1f} s{flag}"
@@ -323,25 +226,13 @@ def load_section(section, work, key, excluded):
     out = {}
     for bed, entry in section.items():
         for rec in entry["runs"]:
-            if not is_current(rec, work):
+            if not is_current(work / rec["dir"], rec["command"]):
                 excluded.append(f"{bed.upper()} {rec['mode']} seed {rec['seed']} at {rec['res']:g} mm")
                 continue
-            folder = work / rec["dir"]
-            with open(folder / "radial.csv", newline="") as f:
-                radial = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
-            result = {**rec, "radial": radial,
-                      "run": json.loads((folder / "run.json").read_text()),
-                      "summary": json.loads((folder / "summary.json").read_text())}
+            result = {**rec, **read_output(work / rec["dir"])}
             out.setdefault(bed, {}).setdefault(rec[key], []).append(result)
     order = (lambda k: MODES.index(k) if k in MODES else len(MODES)) if key == "mode" else (lambda k: k)
     return {bed: dict(sorted(parts.items(), key=lambda kv: order(kv[0]))) for bed, parts in out.items()}
-
-
-def mean_sd(values):
-    values = [v for v in values if v is not None]
-    if not values:
-        return None, None
-    return statistics.fmean(values), statistics.stdev(values) if len(values) > 1 else None
 
 
 def mean_profile(results):
@@ -374,71 +265,6 @@ def first_extrema(x, y):
 
 
 # ---------------------------------------------------------------- plotting
-
-def nice_ticks(lo, hi, n=6):
-    raw = (hi - lo) / n
-    mag = 10 ** math.floor(math.log10(raw))
-    step = next(m * mag for m in (1, 2, 2.5, 5, 10) if m * mag >= raw - 1e-12)
-    first = math.ceil(lo / step - 1e-9)
-    return [round(k * step, 10) for k in range(first, math.floor(hi / step + 1e-9) + 1)]
-
-
-def svg_plot(title, xlabel, ylabel, series, xlim, ylim, legend_top=True):
-    """A line/point plot. Each series: label, x, y, and optionally colour, dash, band
-    (lo, hi lists), err (list), marker (bool), labels (text per point). The legend is in
-    the top or bottom right corner."""
-    W, H, L, R, T, B = 640, 360, 62, 16, 34, 46
-    (x0, x1), (y0, y1) = xlim, ylim
-    sx = lambda x: L + (x - x0) / (x1 - x0) * (W - L - R)
-    sy = lambda y: H - B - (y - y0) / (y1 - y0) * (H - T - B)
-    pts = lambda xs, ys: " ".join(f"{sx(a):.1f},{sy(b):.1f}" for a, b in zip(xs, ys))
-    o = [f'<svg xmlns="http://www.w3.org/2000/svg" viewBox="0 0 {W} {H}" width="{W}" height="{H}" '
-         'font-family="Helvetica, Arial, sans-serif" font-size="12">',
-         f'<rect width="{W}" height="{H}" fill="white"/>',
-         f'<clipPath id="area"><rect x="{L}" y="{T}" width="{W - L - R}" height="{H - T - B}"/></clipPath>',
-         f'<text x="{W / 2}" y="21" text-anchor="middle" font-size="15" font-weight="bold">{html.escape(title)}</text>']
-    for t in nice_ticks(x0, x1):
-        o.append(f'<line x1="{sx(t):.1f}" x2="{sx(t):.1f}" y1="{T}" y2="{H - B}" stroke="#e4e4e4"/>'
-                 f'<text x="{sx(t):.1f}" y="{H - B + 16}" text-anchor="middle">{t:g}</text>')
-    for t in nice_ticks(y0, y1):
-        o.append(f'<line x1="{L}" x2="{W - R}" y1="{sy(t):.1f}" y2="{sy(t):.1f}" stroke="#e4e4e4"/>'
-                 f'<text x="{L - 6}" y="{sy(t) + 4:.1f}" text-anchor="end">{t:g}</text>')
-    o.append(f'<rect x="{L}" y="{T}" width="{W - L - R}" height="{H - T - B}" fill="none" stroke="#333"/>')
-    o.append(f'<text x="{(L + W - R) / 2}" y="{H - 8}" text-anchor="middle">{html.escape(xlabel)}</text>')
-    o.append(f'<text transform="translate(16 {(T + H - B) / 2}) rotate(-90)" text-anchor="middle">'
-             f'{html.escape(ylabel)}</text>')
-    o.append('<g clip-path="url(#area)">')
-    for i, s in enumerate(series):
-        c = s.setdefault("colour", PALETTE[i % len(PALETTE)])
-        dash = ' stroke-dasharray="6 4"' if s.get("dash") else ""
-        if s.get("band"):
-            lo, hi = s["band"]
-            o.append(f'<polygon points="{pts(s["x"], hi)} {pts(s["x"][::-1], lo[::-1])}" '
-                     f'fill="{c}" fill-opacity="0.18" stroke="none"/>')
-        o.append(f'<polyline points="{pts(s["x"], s["y"])}" fill="none" stroke="{c}" stroke-width="2"{dash}/>')
-        for j, (a, b) in enumerate(zip(s["x"], s["y"])):
-            if s.get("err") and s["err"][j]:
-                e = s["err"][j]
-                o.append(f'<line x1="{sx(a):.1f}" x2="{sx(a):.1f}" y1="{sy(b - e):.1f}" '
-                         f'y2="{sy(b + e):.1f}" stroke="{c}" stroke-width="1.5"/>')
-            if s.get("marker"):
-                o.append(f'<circle cx="{sx(a):.1f}" cy="{sy(b):.1f}" r="3.5" fill="{c}"/>')
-            if s.get("labels"):
-                o.append(f'<text x="{sx(a) + 6:.1f}" y="{sy(b) - 6:.1f}" font-size="11" '
-                         f'fill="{c}">{html.escape(s["labels"][j])}</text>')
-    o.append("</g>")
-    named = [s for s in series if s.get("label")]
-    width = 46 + 7 * max((len(s["label"]) for s in named), default=0)
-    lx, ly = W - R - width - 8, T + 8 if legend_top else H - B - 16 - 18 * len(named)
-    o.append(f'<rect x="{lx}" y="{ly}" width="{width}" height="{18 * len(named) + 8}" '
-             'fill="white" fill-opacity="0.9" stroke="#999"/>')
-    for k, s in enumerate(named):
-        y = ly + 16 + 18 * k
-        dash = ' stroke-dasharray="6 4"' if s.get("dash") else ""
-        o.append(f'<line x1="{lx + 8}" x2="{lx + 30}" y1="{y - 4}" y2="{y - 4}" stroke="{s["colour"]}" '
-                 f'stroke-width="2"{dash}/><text x="{lx + 36}" y="{y}">{html.escape(s["label"])}</text>')
-    return "\n".join(o) + "\n</svg>\n"
-
 
 def radial_plot(bed, by_mode, xmax, measured):
     """Mean radial profile of each mode up to xmax d_pv, with the measured bulk voidage
@@ -479,41 +305,8 @@ def study_plot(study):
 
 # ---------------------------------------------------------------- report
 
-def fmt(v, digits=3):
-    return "–" if v is None else f"{v:.{digits}f}"
-
-
-def pm(mean, sd, digits=3):
-    return fmt(mean, digits) + ("" if sd is None else f" ± {sd:.{digits}f}")
-
-
-def pct(ours, ref):
-    return None if ours is None else 100 * (ours - ref) / ref
-
-
-def fpct(p):
-    return "–" if p is None else f"{p:+.1f} %"
-
-
-def yn(b):
-    return "–" if b is None else ("yes" if b else "no")
-
-
-def table(headers, rows):
-    return (["| " + " | ".join(headers) + " |", "|" + "---|" * len(headers)]
-            + ["| " + " | ".join(str(c) for c in r) + " |" for r in rows] + [""])
-
-
 def bulk(results):
     return mean_sd([r["summary"]["bulk_voidage"] for r in results or []])
-
-
-def read_reference():
-    path = REPO / "data" / "reference" / "caulkin2009-table1.csv"
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return {r["bed"].lower(): {k: float(v) if k.endswith(("voidage", "stdev")) else v
-                               for k, v in r.items()} for r in rows}
 
 
 def summary_section(main, ref, work, vdbpack):
@@ -521,7 +314,7 @@ def summary_section(main, ref, work, vdbpack):
     if not beds:
         return []
     # The clean rigid-body pour of the same pellets (data/reference/bullet), measured alike.
-    rigid = {b: statistics.fmean(pose_analysis(REPO / "data" / "reference" / "bullet" / run / "poses.csv", b,
+    rigid = {b: statistics.fmean(pose_analysis(pose_table("bullet", run), b,
                                                work / "rigid-body" / f"{PHYSICS_H:g}" / "bullet" / run,
                                                vdbpack)["summary"]["bulk_voidage"] for run in RIGID_BODY_CLEAN[b])
              for b in beds if b in RIGID_BODY_CLEAN}
@@ -711,14 +504,11 @@ def structure_cells(values):
 
 def analyse_pose_table(source, run, bed, work, h, vdbpack):
     """summary.json of `vdbpack analyze --poses data/reference/SOURCE/RUN/poses.csv --bed BED` at h."""
-    poses = REPO / "data" / "reference" / source / run / "poses.csv"
-    folder = work / "rigid-body" / f"{h:g}" / source / run
-    cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(bed_file(bed)), "--voxel-size", f"{h:g}",
-           "-o", str(folder), "--no-report", "-q"]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        die(f"analysis of the rigid-body bed {source}/{run} failed ({proc.returncode}):\n  {' '.join(cmd)}\n{proc.stderr.strip()}")
-    return json.loads((folder / "summary.json").read_text())
+    try:
+        return analyze_poses(vdbpack, pose_table(source, run), bed, h, work / "rigid-body" / f"{h:g}" / source / run,
+                             reuse=False)["summary"]
+    except (VdbpackError, DataError) as e:
+        die(e)
 
 
 def rigid_body_figures(work, h, vdbpack):
@@ -734,16 +524,10 @@ def rigid_body_figures(work, h, vdbpack):
 def pose_analysis(poses, bed, folder, vdbpack):
     """{"summary", "radial"} of `vdbpack analyze --poses POSES --bed BED --voxel-size PHYSICS_H`
     into folder; an analysis newer than its pose table is reused."""
-    summary = folder / "summary.json"
-    if not summary.is_file() or summary.stat().st_mtime < poses.stat().st_mtime:
-        cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(bed_file(bed)), "--voxel-size", f"{PHYSICS_H:g}",
-               "-o", str(folder), "--no-report", "-q"]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        if proc.returncode != 0:
-            die(f"analysis of {poses} failed ({proc.returncode}):\n  {' '.join(cmd)}\n{proc.stderr.strip()}")
-    with open(folder / "radial.csv", newline="") as f:
-        radial = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
-    return {"summary": json.loads(summary.read_text()), "radial": radial}
+    try:
+        return analyze_poses(vdbpack, poses, bed, PHYSICS_H, folder, reuse=True)
+    except (VdbpackError, DataError) as e:
+        die(e)
 
 
 PHYSICS_FIGURES = [  # (name, value from summary.json, digits)
@@ -772,7 +556,7 @@ def physics_section(physics, work, vdbpack, svg_dir, svgs):
     checked = {k: [] for k in misses}
     for bed in beds:
         h0, runs = PHYSICS[bed]
-        rigid = [pose_analysis(REPO / "data" / "reference" / "bullet" / run / "poses.csv", bed,
+        rigid = [pose_analysis(pose_table("bullet", run), bed,
                                work / "rigid-body" / f"{PHYSICS_H:g}" / "bullet" / run, vdbpack) for run in runs]
         rv = [[get(r["summary"]) for r in rigid] for _, get in PHYSICS_FIGURES]
         rm = [statistics.fmean(v) for v in rv]
@@ -1024,38 +808,6 @@ def study_section(study, svg_dir, svgs):
     return out + [""]
 
 
-def shown_path(path):
-    """@a path relative to the repository when it lies inside it (reports name no path of
-    one machine), else as it is."""
-    path = Path(path).absolute()
-    return str(path.relative_to(REPO)) if REPO in path.parents else str(path)
-
-
-def shown_command(command):
-    """@a command (a shell line) as a report shows it: every absolute path argument (or
-    --key=path value) relative to the repository when inside it, else as
-    OUTSIDE/NAME, so that a report names no path of one machine."""
-    def arg(a):
-        key, eq, value = a.partition("=") if a.startswith("--") and "=" in a else ("", "", a)
-        if not value.startswith("/"):
-            return a
-        shown = shown_path(value)
-        if shown.startswith("/"):
-            shown = "OUTSIDE/" + Path(value).name
-        return key + eq + shown
-    return shlex.join(arg(a) for a in shlex.split(command))
-
-
-def git_commit():
-    def git(*a):
-        return subprocess.run(["git", "-C", str(REPO), *a], capture_output=True, text=True, check=True).stdout
-    try:
-        dirty = git("status", "--porcelain", "--untracked-files=no").strip()
-        return git("rev-parse", "--short", "HEAD").strip() + ("-dirty" if dirty else "")
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-
-
 def write_report(index, work, output, invocation, packed, started, vdbpack):
     excluded, svgs = [], {}
     main = load_section(index["main"], work, "mode", excluded)
@@ -1137,15 +889,16 @@ def update_index(index, name, runs, config, invocation, adaptations):
     index[name] = {b: section[b] for b in GROUPS["all"] if b in section}
 
 
-REFERENCE = read_reference()
+REFERENCE = table1()
 
 
 def main():
     started = time.monotonic()
     args = parse_args()
-    args.vdbpack = os.path.abspath(args.vdbpack)
-    if not (os.path.isfile(args.vdbpack) and os.access(args.vdbpack, os.X_OK)):
-        die(f"no vdbpack binary at {args.vdbpack}: build it with tools/setup.sh, or pass --vdbpack PATH")
+    try:
+        args.vdbpack = check_binary(args.vdbpack)
+    except VdbpackError as e:
+        die(e)
     work, output = Path(args.work).absolute(), Path(args.output).absolute()
     index_path = work / "index.json"
     index = json.loads(index_path.read_text()) if index_path.is_file() else {"main": {}, "study": {}}

@@ -12,63 +12,44 @@ last two columns repeat the envelope share and the rings' envelope gain with HC1
 (14.54 mm) for every bed (`--dpv 14.5379`), so that ring and solid beds are cut alike.
 """
 import argparse
-import json
 import pathlib
-import subprocess
 import sys
 import tempfile
 
-REPO = pathlib.Path(__file__).resolve().parents[3]
-BEDS = {0.0: "hc1", 2.0: "hc2", 4.0: "hc3", 6.0: "hc4"}
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2]))
+from vdbpack_tools.paths import BINARY, shown_path  # noqa: E402
+from vdbpack_tools.reference import REFERENCE, DataError, bed_of_run, runs_with_poses  # noqa: E402
+from vdbpack_tools.run import VdbpackError, analyze_poses, version  # noqa: E402
+
 HC1_DPV = "14.5379"
-
-
-def bed_of(run, meta):
-    """The bed file (data/beds/NAME.toml) of a run, from its meta.json."""
-    pellet = meta["pellet"]
-    if pellet.get("shape") == "sphere":
-        ratio = meta["column_inner_diameter_mm"] / pellet["diameter_mm"]
-        name = f"spheres-dd{ratio:g}"
-    elif meta.get("tubes"):
-        name = "ta1"
-    else:
-        hole = float(pellet["hole_mm"])
-        if hole not in BEDS:
-            sys.exit(f"measure.py: {run}/meta.json: hole_mm {hole} is none of {sorted(BEDS)}")
-        name = BEDS[hole]
-    if not (REPO / "data" / "beds" / f"{name}.toml").is_file():
-        sys.exit(f"measure.py: {run}/meta.json: no bed file data/beds/{name}.toml for this run")
-    return name
-
-
-def analyse(vdbpack, poses, bed, h, folder, extra=()):
-    cmd = [vdbpack, "analyze", "--poses", str(poses), "--bed", str(REPO / "data" / "beds" / f"{bed}.toml"),
-           "--voxel-size", f"{h:g}", "-o", str(folder), "--no-report", "-q", *extra]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        sys.exit(f"measure.py: {' '.join(cmd)} failed ({proc.returncode}):\n{proc.stderr.strip()}")
-    return json.loads((folder / "summary.json").read_text())
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--vdbpack", default=str(REPO / "build" / "bin" / "vdbpack"))
+    ap.add_argument("--vdbpack", default=str(BINARY))
     ap.add_argument("--voxel-size", type=float, default=0.2)
     ap.add_argument("--work", help="folder for the analyses (default: a temporary one)")
-    ap.add_argument("--data", default=str(REPO / "data" / "reference" / "bullet"))
+    ap.add_argument("--data", default=str(REFERENCE / "bullet"))
     a = ap.parse_args()
-    runs = sorted(p.parent for p in pathlib.Path(a.data).glob("*/poses.csv"))
+    try:
+        print(table(a))
+    except (VdbpackError, DataError) as e:
+        sys.exit(f"measure.py: {e}")
+
+
+def table(a):
+    """The Markdown table of every run under a.data, measured by a.vdbpack at a.voxel_size."""
+    runs = runs_with_poses(a.data)
     if not runs:
-        sys.exit(f"measure.py: no */poses.csv under {a.data}")
+        raise DataError(f"no */poses.csv under {a.data}")
     work = pathlib.Path(a.work) if a.work else pathlib.Path(tempfile.mkdtemp(prefix="bullet-measure-"))
     rows, hc1 = [], {}
     for run in runs:
-        meta = json.loads((run / "meta.json").read_text())
-        bed = bed_of(run, meta)
-        s = analyse(a.vdbpack, run / "poses.csv", bed, a.voxel_size, work / run.name)
+        bed, meta = bed_of_run(run)
+        s = analyze_poses(a.vdbpack, run / "poses.csv", bed, a.voxel_size, work / run.name)["summary"]
         ring_family = bed.startswith("hc")  # the envelope gain compares ring beds with HC1's cylinders
-        like = (analyse(a.vdbpack, run / "poses.csv", bed, a.voxel_size, work / (run.name + "-dpv"), ["--dpv", HC1_DPV])
-                if ring_family else None)
+        like = (analyze_poses(a.vdbpack, run / "poses.csv", bed, a.voxel_size, work / (run.name + "-dpv"),
+                              ["--dpv", HC1_DPV])["summary"] if ring_family else None)
         st, pt = s["structure"], s["pose_table"]
         hole = float(meta["pellet"]["hole_mm"])
         taps = meta.get("taps", {}).get("count", 0)
@@ -85,22 +66,22 @@ def main():
                          cn=s["contacts"]["coordination_number_interior"],
                          shared=pt["shared_percent"], wall=pt["container_percent"]))
     pct = lambda v: "-" if v is None else f"{100 * v:.2f} %"
-    tool = pathlib.Path(a.vdbpack).resolve()
-    shown = tool.relative_to(REPO) if REPO in tool.parents else tool
-    version = subprocess.run([a.vdbpack, "--version"], capture_output=True, text=True).stdout.strip()
-    print(f"Measured at {a.voxel_size:g} mm with `{shown}` ({version}), `tools/reference/bullet-pour/measure.py`.\n")
-    print("| run | bed | setting | pellets | H mm | bulk | wall 0.5 d_pv | wall 1 d_pv | core | core coordination "
-          "| envelope share | hole fill | holes > 1 % | tilt 50-70° | shared | in wall | envelope share, HC1's d_pv "
-          "| gain over HC1, HC1's d_pv |")
-    print("|" + "---|" * 18)
+    out = [f"Measured at {a.voxel_size:g} mm with `{shown_path(a.vdbpack)}` ({version(a.vdbpack)}), "
+           "`tools/reference/bullet-pour/measure.py`.", ""]
+    out.append("| run | bed | setting | pellets | H mm | bulk | wall 0.5 d_pv | wall 1 d_pv | core | core coordination "
+               "| envelope share | hole fill | holes > 1 % | tilt 50-70° | shared | in wall | envelope share, HC1's d_pv "
+               "| gain over HC1, HC1's d_pv |")
+    out.append("|" + "---|" * 18)
     for r in rows:
         ref = hc1.get(r["setting"])
         gain = f"{r['env_like'] / (sum(ref) / len(ref)):.3f}" if ref and r["env_like"] and r["bed"] != "hc1" else "-"
         like = "-" if r["env_like"] is None else f"{r['env_like']:.3f}"
         tilt = "-" if r["tilt"] is None else f"{100 * r['tilt']:.0f} %"
-        print(f"| {r['run']} | {r['bed']} | {r['setting']} | {r['n']} | {r['H']:.1f} | {r['bulk']:.3f} | {r['w05']:.3f} | "
-              f"{r['w1']:.3f} | {r['core']:.3f} | {r['cn']:.2f} | {r['env']:.3f} | {pct(r['hole'])} | {pct(r['hole1'])} | "
-              f"{tilt} | {r['shared']:.3f} % | {r['wall']:.3f} % | {like} | {gain} |")
+        out.append(f"| {r['run']} | {r['bed']} | {r['setting']} | {r['n']} | {r['H']:.1f} | {r['bulk']:.3f} | "
+                   f"{r['w05']:.3f} | {r['w1']:.3f} | {r['core']:.3f} | {r['cn']:.2f} | {r['env']:.3f} | "
+                   f"{pct(r['hole'])} | {pct(r['hole1'])} | {tilt} | {r['shared']:.3f} % | {r['wall']:.3f} % | "
+                   f"{like} | {gain} |")
+    return "\n".join(out)
 
 
 if __name__ == "__main__":
