@@ -26,7 +26,7 @@ add_library(vdbpack STATIC
   io/StartPoses.cpp
   io/PackOutput.cpp
   io/Replicates.cpp
-  io/SurfaceExport.cpp
+  io/SurfaceExport.cpp io/SurfaceLevelSets.cpp io/SurfaceContacts.cpp io/SurfaceTreatment.cpp io/SurfaceMesh.cpp
   io/MeshWrite.cpp
   packing/PackParams.cpp
   packing/PackInput.cpp
