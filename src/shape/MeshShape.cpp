@@ -204,6 +204,8 @@ struct MeshShape::Impl {
     uint64_t id = 0;  // names the mesh in the thread's pose cache (latticeColumns())
     MeshProperties props;  // body frame
     Vec3d fileCentroid = Vec3d::Zero();
+    Eigen::Matrix3d bodyAxes = Eigen::Matrix3d::Identity();  // columns: body x, y, z in the file's frame
+    MeshAxes axes = MeshAxes::Principal;
     Vec3d extent = Vec3d::Zero();
     double radius = 0, radius2 = 0, minWidth = 0;
     size_t triangles = 0;  // of the file's mesh (after welding)
@@ -312,19 +314,29 @@ Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double
 
 MeshShape::MeshShape(const std::string& path, double unitScale) : MeshShape(path, unitScale, 0.0) {}
 
-MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles)
+MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles,
+                     MeshAxes axes)
     : mImpl(std::make_unique<Impl>())
 {
     static std::atomic<uint64_t> meshes{0};
     Impl& m = *mImpl;
     m.path = path;
     m.id = ++meshes;
+    m.axes = axes;
 
-    // Read, check and move the mesh to its body frame (COM at the origin).
+    // Read, check and move the mesh to its body frame (COM at the origin, axes along the
+    // principal axes of inertia unless the file's are asked for).
     TriangleMesh mesh = loadMesh(path, unitScale, closeHoles);
+    checkOneBody(mesh, path);
     const MeshProperties fileProps = meshProperties(mesh);
     m.fileCentroid = fileProps.centroid;
-    for (Vec3d& p : mesh.points) p -= m.fileCentroid;
+    if (axes == MeshAxes::Principal) m.bodyAxes = principalAxes(fileProps.covariance);
+    const bool turned = !m.bodyAxes.isIdentity(0.0);
+    const Eigen::Matrix3d toBody = m.bodyAxes.transpose();
+    for (Vec3d& p : mesh.points) {
+        p -= m.fileCentroid;
+        if (turned) p = toBody * p;
+    }
     m.props = meshProperties(mesh);
     m.props.centroid = Vec3d::Zero();  // exact by construction; drop the rounding residue
 
@@ -409,6 +421,14 @@ double MeshShape::boundingRadius() const { return mImpl->radius; }
 double MeshShape::minWidth() const { return mImpl->minWidth; }
 const std::string& MeshShape::path() const { return mImpl->path; }
 Vec3d MeshShape::fileCentroid() const { return mImpl->fileCentroid; }
+Eigen::Matrix3d MeshShape::bodyAxes() const { return mImpl->bodyAxes; }
+MeshAxes MeshShape::axes() const { return mImpl->axes; }
+
+Vec3d MeshShape::inertiaPerMass() const
+{
+    const Eigen::Matrix3d& c = mImpl->props.covariance;
+    return Vec3d(c(1, 1) + c(2, 2), c(0, 0) + c(2, 2), c(0, 0) + c(1, 1));
+}
 size_t MeshShape::triangleCount() const { return mImpl->triangles; }
 size_t MeshShape::weldedNearCount() const { return mImpl->weldedNear; }
 
@@ -417,10 +437,10 @@ std::string MeshShape::unitHint() const
     const double size = mImpl->extent.maxCoeff();
     std::ostringstream os;
     if (size < 1.0) {
-        os << "the mesh is only " << size << " mm across: if its file is in metres, set unit_scale = 1000 "
-           << "(centimetres 10, inches 25.4)";
+        os << "the mesh is only " << size << " mm across: if its file is in metres, set unit = \"m\" "
+           << "(centimetres \"cm\", inches \"in\")";
     } else if (size > 1000.0) {
-        os << "the mesh is " << size << " mm across: if its file is in micrometres, set unit_scale = 0.001";
+        os << "the mesh is " << size << " mm across: if its file is in micrometres, set unit = \"um\"";
     }
     return os.str();
 }

@@ -7,6 +7,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -461,6 +463,175 @@ MeshProperties meshProperties(const TriangleMesh& mesh)
         props.centroid = ref;
     }
     return props;
+}
+
+namespace {
+
+/// @a v pointing to the positive side of its largest component (of @a axis when that
+/// component is not zero).
+Vec3d positiveAlong(Vec3d v, int axis)
+{
+    int k = axis;
+    if (v(axis) == 0.0) v.cwiseAbs().maxCoeff(&k);
+    return v(k) < 0 ? Vec3d(-v) : v;
+}
+
+/// One closed surface of a mesh: its triangles, box and an inside test.
+struct Surface {
+    std::vector<uint32_t> triangles;
+    Bounds box;
+};
+
+/// @return true when a ray from @a p along a fixed, irrational direction crosses the
+///         triangles of @a s an odd number of times (Moeller-Trumbore).
+bool insideSurface(const TriangleMesh& mesh, const Surface& s, const Vec3d& p)
+{
+    const Vec3d dir = Vec3d(0.5773502691896258, 0.6180339887498949, 0.5345224838248488).normalized();
+    int crossings = 0;
+    for (uint32_t ti : s.triangles) {
+        const auto& t = mesh.triangles[ti];
+        const Vec3d a = mesh.points[t[0]], e1 = mesh.points[t[1]] - a, e2 = mesh.points[t[2]] - a;
+        const Vec3d q = dir.cross(e2);
+        const double det = e1.dot(q);
+        if (det == 0.0) continue;
+        const Vec3d r = p - a;
+        const double u = r.dot(q) / det;
+        if (u < 0 || u > 1) continue;
+        const Vec3d w = r.cross(e1);
+        const double v = dir.dot(w) / det;
+        if (v < 0 || u + v > 1) continue;
+        if (e2.dot(w) / det > 0) ++crossings;
+    }
+    return crossings % 2 == 1;
+}
+
+std::string describeSurface(const Surface& s, size_t n)
+{
+    const Vec3d size = s.box.max - s.box.min, centre = 0.5 * (s.box.min + s.box.max);
+    std::ostringstream os;
+    os << "body " << n << ": " << s.triangles.size() << " triangles, " << size.x() << " x " << size.y() << " x "
+       << size.z() << " mm about (" << centre.x() << ", " << centre.y() << ", " << centre.z() << ") mm";
+    return os.str();
+}
+
+} // namespace
+
+Eigen::Matrix3d principalAxes(const Eigen::Matrix3d& covariance)
+{
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(covariance);
+    const Vec3d m = eig.eigenvalues();  // ascending
+    const Eigen::Matrix3d v = eig.eigenvectors();
+    const double tol = PRINCIPAL_TOLERANCE * std::max(std::abs(m(2)), std::abs(m(0)));
+    if (!(m(2) - m(0) > tol)) return Eigen::Matrix3d::Identity();  // a sphere, a cube: the mesh's axes
+
+    // Body z: the moment apart from the other two.
+    const int unique = m(1) - m(0) > m(2) - m(1) ? 0 : 2;
+    const int a = unique == 0 ? 1 : 0, b = unique == 0 ? 2 : 1;
+    int k = 0;
+    v.col(unique).cwiseAbs().maxCoeff(&k);
+    const Vec3d z = positiveAlong(v.col(unique), k).normalized();
+    // Body x: nearest the mesh axis after z's, in the plane of the other two.
+    const int kx = (k + 1) % 3;
+    Vec3d x;
+    if (!(m(b) - m(a) > tol)) {
+        x = Vec3d::Unit(kx) - z(kx) * z;
+        if (x.norm() < 1e-3) x = Vec3d::Unit((k + 2) % 3) - z((k + 2) % 3) * z;
+    } else {
+        x = std::abs(v.col(a)(kx)) >= std::abs(v.col(b)(kx)) ? v.col(a) : v.col(b);
+        x -= z.dot(x) * z;
+    }
+    x = positiveAlong(x.normalized(), kx);
+    Eigen::Matrix3d r;
+    r.col(0) = x;
+    r.col(1) = z.cross(x).normalized();
+    r.col(2) = z;
+
+    // A signed permutation of the mesh's axes, within rounding: exactly that.
+    const Eigen::Matrix3d p = (r.array().round() + 0.0).matrix();  // + 0.0: no signed zeros
+    if ((r - p).cwiseAbs().maxCoeff() < 1e-6 && std::abs(p.determinant() - 1.0) < 1e-12) return p;
+    return r;
+}
+
+void checkOneBody(const TriangleMesh& mesh, const std::string& name)
+{
+    // Connected surfaces: triangles joined through shared vertices (union-find).
+    std::vector<uint32_t> parent(mesh.points.size());
+    for (uint32_t i = 0; i < parent.size(); ++i) parent[i] = i;
+    auto root = [&](uint32_t i) {
+        while (parent[i] != i) i = parent[i] = parent[parent[i]];
+        return i;
+    };
+    for (const auto& t : mesh.triangles) {
+        const uint32_t r0 = root(t[0]);
+        for (int c = 1; c < 3; ++c) {
+            const uint32_t rc = root(t[c]);
+            if (rc != r0) parent[rc] = r0;
+        }
+    }
+    std::map<uint32_t, size_t> index;  // root -> surface, in order of first triangle
+    std::vector<Surface> surfaces;
+    for (uint32_t ti = 0; ti < mesh.triangles.size(); ++ti) {
+        const uint32_t r = root(mesh.triangles[ti][0]);
+        auto [it, added] = index.emplace(r, surfaces.size());
+        if (added) surfaces.emplace_back();
+        Surface& s = surfaces[it->second];
+        for (uint32_t vi : mesh.triangles[ti]) {
+            const Vec3d& p = mesh.points[vi];
+            if (s.triangles.empty()) s.box.min = s.box.max = p;
+            s.box.min = s.box.min.cwiseMin(p);
+            s.box.max = s.box.max.cwiseMax(p);
+        }
+        s.triangles.push_back(ti);
+    }
+    if (surfaces.size() <= 1) return;
+
+    auto separate = [&](const std::vector<size_t>& outer) {
+        std::ostringstream msg;
+        msg << quoted(name) << ": holds " << outer.size() << " separate bodies, and a pellet must be one body ("
+            << describeSurface(surfaces[outer[0]], 1) << "; " << describeSurface(surfaces[outer[1]], 2);
+        if (outer.size() > 2) msg << "; and " << outer.size() - 2 << " more";
+        msg << "); write each body to a file of its own, one [[pellets]] kind per file";
+        throw MeshError(msg.str());
+    };
+    constexpr size_t MAX_SURFACES = 64;
+    if (surfaces.size() > MAX_SURFACES) {
+        std::vector<size_t> all(surfaces.size());
+        for (size_t i = 0; i < all.size(); ++i) all[i] = i;
+        separate(all);
+    }
+    // Each surface inside another (all of a few of its vertices inside), outside all, or
+    // across one (some vertices inside, some not).
+    std::vector<size_t> outer;
+    for (size_t i = 0; i < surfaces.size(); ++i) {
+        const Surface& s = surfaces[i];
+        bool within = false;
+        for (size_t j = 0; j < surfaces.size() && !within; ++j) {
+            if (j == i) continue;
+            const Surface& o = surfaces[j];
+            const bool boxWithin = (s.box.min.array() >= o.box.min.array()).all() &&
+                                   (s.box.max.array() <= o.box.max.array()).all();
+            const bool boxApart = (s.box.min.array() > o.box.max.array()).any() ||
+                                  (s.box.max.array() < o.box.min.array()).any();
+            if (boxApart) continue;
+            int in = 0, tested = 0;
+            const size_t step = std::max<size_t>(1, s.triangles.size() / 8);
+            for (size_t t = 0; t < s.triangles.size(); t += step, ++tested)
+                in += insideSurface(mesh, o, mesh.points[mesh.triangles[s.triangles[t]][0]]);
+            if (in == tested && boxWithin) {
+                within = true;
+            } else if (in > 0) {
+                const Vec3d c = 0.5 * (s.box.min + s.box.max);
+                std::ostringstream msg;
+                msg << quoted(name) << ": the surfaces of two bodies cross each other (" << describeSurface(s, i + 1)
+                    << "; " << describeSurface(o, j + 1) << "), so the solid is not defined; merge them into one "
+                    << "closed surface (a boolean union) or keep one; near (" << c.x() << ", " << c.y() << ", "
+                    << c.z() << ") mm";
+                throw MeshError(msg.str());
+            }
+        }
+        if (!within) outer.push_back(i);
+    }
+    if (outer.size() > 1) separate(outer);
 }
 
 void writeStl(const std::string& path, const TriangleMesh& mesh, bool binary)

@@ -391,6 +391,151 @@ TEST(MeshLoad, ObjectsOfAFileAreMerged)
     EXPECT_NEAR(p.centroid.x(), (0.5 * 1 + 4.0 * 2) / 3, 1e-9);
 }
 
+// ---------------------------------------------------------------------------------------
+// One body, and its frame
+
+namespace {
+
+/// Write the triangles of @a meshes as one OBJ file, an object each.
+void writeObjects(const std::string& path, const std::vector<TriangleMesh>& meshes)
+{
+    std::ofstream os(path);
+    size_t base = 1;
+    for (size_t n = 0; n < meshes.size(); ++n) {
+        os << "o body" << n << '\n';
+        for (const Vec3d& p : meshes[n].points) os << "v " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
+        for (const auto& t : meshes[n].triangles)
+            os << "f " << t[0] + base << ' ' << t[1] + base << ' ' << t[2] + base << '\n';
+        base += meshes[n].points.size();
+    }
+}
+
+TriangleMesh turned(TriangleMesh m, const Quatd& q)
+{
+    for (Vec3d& p : m.points) p = q * p;
+    return m;
+}
+
+} // namespace
+
+TEST(MeshBody, SeparateBodiesAreRefused)
+{
+    TempDir dir("bodies");
+    writeObjects(dir.file("two.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(1, 1, 1)),
+                                       makeBoxMesh(Vec3d(3, 0, 0), Vec3d(5, 1, 1))});
+    try {
+        MeshShape shape(dir.file("two.obj"));
+        FAIL() << "two separate boxes were taken as one pellet";
+    } catch (const MeshError& e) {
+        const std::string msg = e.what();
+        for (const char* part : {"two.obj", "holds 2 separate bodies, and a pellet must be one body",
+                                 "body 1: 12 triangles, 1 x 1 x 1 mm about (0.5, 0.5, 0.5) mm",
+                                 "body 2: 12 triangles, 2 x 1 x 1 mm about (4, 0.5, 0.5) mm",
+                                 "one [[pellets]] kind per file"})
+            EXPECT_NE(msg.find(part), std::string::npos) << part << "\n" << msg;
+    }
+    // Boxes apart although their bounding boxes overlap: an L of two bars side by side.
+    writeObjects(dir.file("apart.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(4, 1, 1)),
+                                         makeBoxMesh(Vec3d(0, 1.5, 0), Vec3d(1, 4, 1)),
+                                         makeBoxMesh(Vec3d(3, 3, 0), Vec3d(4, 4, 1))});
+    EXPECT_THROW(MeshShape(dir.file("apart.obj")), MeshError);
+}
+
+TEST(MeshBody, AnInnerVoidIsPartOfTheBody)
+{
+    // A 4 mm cube with a 2 mm cavity (its surface turned inwards): one body of 56 mm^3,
+    // and a 1 mm cube inside the cavity is part of it too.
+    TempDir dir("void");
+    TriangleMesh cavity = makeBoxMesh(Vec3d(1, 1, 1), Vec3d(3, 3, 3));
+    for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+    writeObjects(dir.file("hollow.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(4, 4, 4)), cavity});
+    const MeshShape hollow(dir.file("hollow.obj"));
+    EXPECT_NEAR(hollow.volume(), 56.0, 1e-9);
+    EXPECT_FALSE(hollow.contains(Vec3d(0, 0, 0)));     // the cavity's centre (the COM)
+    EXPECT_TRUE(hollow.contains(Vec3d(1.5, 0, 0)));    // in the wall
+    writeObjects(dir.file("nested.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(4, 4, 4)), cavity,
+                                          makeBoxMesh(Vec3d(1.5, 1.5, 1.5), Vec3d(2.5, 2.5, 2.5))});
+    EXPECT_NEAR(MeshShape(dir.file("nested.obj")).volume(), 57.0, 1e-9);
+}
+
+TEST(MeshBody, SurfacesThatCrossAreRefused)
+{
+    TempDir dir("cross");
+    writeObjects(dir.file("overlap.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(2, 2, 2)),
+                                           makeBoxMesh(Vec3d(1, 1, 1), Vec3d(3, 3, 3))});
+    try {
+        MeshShape shape(dir.file("overlap.obj"));
+        FAIL() << "two overlapping boxes were taken as one pellet";
+    } catch (const MeshError& e) {
+        EXPECT_NE(std::string(e.what()).find("overlap.obj': the surfaces of two bodies cross each other"),
+                  std::string::npos) << e.what();
+    }
+}
+
+TEST(MeshBody, PrincipalAxesPutAPelletsAxisAlongBodyZ)
+{
+    // Cylinders long and flat, turned at random and moved: body z is their axis, the
+    // solid in the body frame is the cylinder about z, and the moments are a cylinder's.
+    TempDir dir("axes");
+    std::mt19937 rng(7);
+    const int n = 192;
+    for (const auto& [d, h] : std::vector<std::pair<double, double>>{{6.0, 10.0}, {10.0, 3.0}}) {
+        const Quatd q = test::randomRotation(rng);
+        const Vec3d t(4.0, -1.0, 2.5);
+        const std::string path = dir.file("cylinder.stl");
+        writeStl(path, translated(turned(makeCylinderMesh(d, h, n), q), t), true);
+        const MeshShape shape(path);
+        const Eigen::Matrix3d a = shape.bodyAxes();
+        EXPECT_NEAR((a.transpose() * a - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+        EXPECT_NEAR(a.determinant(), 1.0, 1e-12);
+        EXPECT_NEAR(std::abs(a.col(2).dot(q * Vec3d::UnitZ())), 1.0, 1e-9) << d << " x " << h;
+        EXPECT_NEAR((shape.fileCentroid() - t).norm(), 0.0, 1e-5);  // float STL
+        for (const Vec3d& dir : {Vec3d(1, 0, 0), Vec3d(0, 1, 0), Vec3d(0.6, 0.8, 0)}) {
+            EXPECT_TRUE(shape.contains(0.49 * d * dir)) << d << " x " << h;
+            EXPECT_FALSE(shape.contains(0.51 * d * dir)) << d << " x " << h;
+        }
+        EXPECT_TRUE(shape.contains(Vec3d(0, 0, 0.49 * h)));
+        EXPECT_FALSE(shape.contains(Vec3d(0, 0, 0.51 * h)));
+        const double r2 = 0.25 * d * d;
+        const Vec3d inertia = shape.inertiaPerMass();
+        EXPECT_NEAR(inertia.z(), r2 / 2, 2e-3 * r2);
+        EXPECT_NEAR(inertia.x(), r2 / 4 + h * h / 12, 2e-3 * r2);
+        EXPECT_NEAR(inertia.y(), inertia.x(), 1e-6 * r2);
+        // The file's axes when asked: the axis stays where the file has it.
+        const MeshShape file(path, 1.0, 0.0, 0.0, MeshAxes::File);
+        EXPECT_TRUE(file.bodyAxes() == Eigen::Matrix3d::Identity());
+        EXPECT_TRUE(file.contains(q * Vec3d(0, 0, 0.49 * h)));
+        EXPECT_FALSE(file.contains(q * Vec3d(0, 0, 0.51 * h)));
+    }
+}
+
+TEST(MeshBody, AMeshAlongItsAxesKeepsItsCoordinates)
+{
+    TempDir dir("along");
+    // Along z already, and a sphere and a cube (equal moments): exactly the file's axes.
+    writeStl(dir.file("cyl.stl"), makeCylinderMesh(6, 10, 64), true);
+    writeStl(dir.file("ball.stl"), test::uvSphereMesh(5, 48, 24), true);
+    writeStl(dir.file("cube.stl"), makeBoxMesh(Vec3d(-1, -1, -1), Vec3d(1, 1, 1)), true);
+    for (const char* name : {"cyl.stl", "ball.stl", "cube.stl"})
+        EXPECT_TRUE(MeshShape(dir.file(name)).bodyAxes() == Eigen::Matrix3d::Identity()) << name;
+    // A 2 x 4 x 3 box: its longest axis (file y) becomes body z and file z body x, an
+    // exact permutation, so the box's corners stay on the same numbers.
+    writeStl(dir.file("box.stl"), makeBoxMesh(Vec3d(0, 0, 0), Vec3d(2, 4, 3)), true);
+    const MeshShape box(dir.file("box.stl"));
+    Eigen::Matrix3d expected;
+    expected << 0, 1, 0,
+                0, 0, 1,
+                1, 0, 0;
+    EXPECT_TRUE(box.bodyAxes() == expected) << box.bodyAxes();
+    EXPECT_TRUE(box.contains(Vec3d(1.49, 0.99, 1.99)));
+    EXPECT_FALSE(box.contains(Vec3d(1.51, 0, 0)));
+    EXPECT_FALSE(box.contains(Vec3d(0, 1.01, 0)));
+    EXPECT_FALSE(box.contains(Vec3d(0, 0, 2.01)));
+    // principalAxes() itself: moments equal within the tolerance are one.
+    const Eigen::Matrix3d nearlyRound = Eigen::Vector3d(1.0, 1.0 + 1e-9, 1.0 - 1e-9).asDiagonal();
+    EXPECT_TRUE(principalAxes(nearlyRound) == Eigen::Matrix3d::Identity());
+}
+
 TEST(MeshLoad, NodeTransformsAreApplied)
 {
     // glTF: the unit cube as a mesh under a node scaled by 2, under a node translated

@@ -3,8 +3,13 @@
 /// assimp reads).
 ///
 /// Volume, surface and centre of mass come from the mesh itself (divergence theorem).
-/// The body frame is the mesh's own frame translated so that the COM is at the origin
-/// (no rotation is applied).
+/// The body frame has its origin at the COM and, by default (MeshAxes::Principal), its
+/// axes along the principal axes of inertia, body z along the one whose moment differs
+/// most from the other two (principalAxes(): a cylinder's or a ring's axis, so that the
+/// tilt figures mean what they mean for the analytic shapes); MeshAxes::File keeps the
+/// file's axes. fileCentroid() and bodyAxes() give the frame in the file's coordinates.
+/// A file that holds separate bodies, or surfaces that cross each other, is refused
+/// (checkOneBody()).
 /// The solid is the mesh's own polyhedron, by crossing parity: a point is inside when the
 /// line through it along z (body z for contains() and insideRuns(), world z for the
 /// voxeliser) crosses the mesh an odd number of times at or below it. The crossings are
@@ -49,6 +54,12 @@
 
 namespace vdbpack {
 
+/// The axes of a mesh pellet's body frame.
+enum class MeshAxes {
+    Principal,  ///< the principal axes of inertia (principalAxes())
+    File,       ///< the file's own axes
+};
+
 class MeshShape final : public Shape {
 public:
     /// Read and check a mesh file.
@@ -61,7 +72,9 @@ public:
     /// poses use a resampled mesh when the file's mesh has more triangles than that
     /// lattice resolves (see Resampling above). @a voxelSize <= 0: the file's mesh.
     /// @a closeHoles > 0: holes up to that size (mm across) are closed (loadMesh()).
-    MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles = 0.0);
+    /// @a axes: the body frame's axes (the one-argument form uses the principal axes too).
+    MeshShape(const std::string& path, double unitScale, double voxelSize, double closeHoles = 0.0,
+              MeshAxes axes = MeshAxes::Principal);
     ~MeshShape() override;
 
     std::string kind() const override { return "mesh"; }
@@ -87,6 +100,14 @@ public:
     const std::string& path() const;
     /// @return the COM of the mesh in the file's own frame, after unit scaling (mm)
     Vec3d fileCentroid() const;
+    /// @return the body frame's x, y and z axes (columns) in the file's frame: a file
+    ///         point f is the body point bodyAxes()^T (f - fileCentroid())
+    Eigen::Matrix3d bodyAxes() const;
+    /// @return the axes the body frame was asked to follow
+    MeshAxes axes() const;
+    /// @return the moments of inertia per unit mass about the body x, y and z axes
+    ///         through the COM (mm^2)
+    Vec3d inertiaPerMass() const;
     /// @return number of triangles read (after welding)
     size_t triangleCount() const;
     /// @return vertices of the file welded to a neighbour within WELD_TOLERANCE of the

@@ -94,6 +94,33 @@ void validateMesh(TriangleMesh& mesh, const std::string& name);
 /// polyhedron; meaningful for closed meshes only.
 MeshProperties meshProperties(const TriangleMesh& mesh);
 
+/// The body axes of a solid from its central second moment @a covariance
+/// (MeshProperties::covariance): a rotation whose columns are the body x, y and z axes in
+/// the mesh's frame, along its principal axes of inertia.
+/// - Body z is the principal axis whose second moment differs most from the other two:
+///   the axis of a cylinder, a ring or an extrudate, long or flat.
+/// - Body x is the other principal axis nearest the mesh's axis after the one nearest
+///   body z (in x, y, z order, cyclically). Each axis points to the positive side of its
+///   nearest mesh axis, and y = z x x.
+/// - Moments equal within PRINCIPAL_TOLERANCE of the largest are one: in such a plane
+///   body x is that mesh axis projected on it, and when all three are equal (a sphere, a
+///   cube) the mesh's own axes are kept.
+/// - A frame within 1e-6 of a signed permutation of the mesh's axes is that permutation
+///   exactly, so that a mesh already along its axes keeps its coordinates bit for bit
+///   (a float STL's rounding alone tilts a true axis by about 1e-7).
+Eigen::Matrix3d principalAxes(const Eigen::Matrix3d& covariance);
+
+/// Relative tolerance of principalAxes() for equal moments.
+constexpr double PRINCIPAL_TOLERANCE = 1e-6;
+
+/// Check that a closed mesh bounds one body: its triangles form one connected surface,
+/// or several of which every one but the outermost lies inside another (a pellet with an
+/// inner void, or a body within such a void).
+/// @param name  the file name used in error messages
+/// @throws MeshError naming @a name when it holds separate bodies (their count, triangles,
+///         sizes and places) or two surfaces that cross each other (with the place)
+void checkOneBody(const TriangleMesh& mesh, const std::string& name);
+
 /// Write @a mesh as STL (units as stored, i.e. mm).
 /// @param path    output file
 /// @param binary  true for binary STL (50 bytes per triangle), false for ascii
