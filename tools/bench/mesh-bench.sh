@@ -2,7 +2,10 @@
 # Mesh pellets against the analytic sphere (issue 30): the same bed of 60 spheres of
 # 10 mm in a 50 mm column at 0.4 mm (cgp defaults, seed 1, 1 thread, --no-analysis),
 # packed with `shape = "sphere"` and with UV-sphere STL meshes of about 2k, 20k, 200k
-# (and with --million 1M) triangles written to a temporary folder. Prints, per row, the
+# (and with --million 1M) triangles written to a temporary folder; the row `scan` is a
+# made-up scan of the same sphere, 500k triangles whose vertices are moved off the
+# sphere by a smooth random relief and a fine jitter (rms 0.5 % of r, seed 1), as a CT
+# or photogrammetry pellet comes. Prints, per row, the
 # packing's wall time (run.json `wall_seconds`, median over the repeats) and its ratio to
 # the analytic sphere of the same binary, the whole command's wall time (reading and
 # resampling the mesh too), and the bulk voidage of `vdbpack analyze` on the bed (the
@@ -16,7 +19,8 @@
 #   --base     a second binary to time the same way (for example a copy of
 #              build/bin/vdbpack made before the change)
 #   --million  add the mesh of 1M triangles
-#   --rows     comma-separated rows to run, of sphere,2k,20k,200k,1m (default all but 1m)
+#   --rows     comma-separated rows to run, of sphere,2k,20k,200k,1m,scan (default
+#              sphere,2k,20k,200k)
 #   --out      folder for the meshes, beds and runs (default: a new temporary folder)
 set -euo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -46,9 +50,9 @@ echo "mesh-bench: results in $out" >&2
 # The meshes: UV spheres of radius 5 mm, vertices on the sphere, nu segments around z
 # and nv bands (fans at the poles), 2 nu (nv - 1) triangles.
 /usr/bin/env python3 - "$out" "$rows" <<'PY'
-import math, os, struct, sys
+import math, os, random, struct, sys
 out, rows = sys.argv[1], sys.argv[2].split(",")
-sizes = {"2k": (32, 31), "20k": (125, 80), "200k": (400, 250), "1m": (1000, 501)}
+sizes = {"2k": (32, 31), "20k": (125, 80), "200k": (400, 250), "1m": (1000, 501), "scan": (707, 354)}
 for name, (nu, nv) in sizes.items():
     if name not in rows:
         continue
@@ -56,13 +60,29 @@ for name, (nu, nv) in sizes.items():
     if os.path.exists(path):
         continue
     r = 5.0
-    pts = [(0.0, 0.0, -r)]
+    # The scan: a relief of 12 random plane waves on the sphere (wavelengths 2-5 mm)
+    # plus a per-vertex jitter, scaled to an rms of 0.5 % of r in all.
+    rng = random.Random(1)
+    waves = []
+    for _ in range(12):
+        d = [rng.gauss(0, 1) for _ in range(3)]
+        n = math.sqrt(sum(c * c for c in d))
+        waves.append(([c / n for c in d], 2 * math.pi / rng.uniform(2.0, 5.0), rng.uniform(0, 2 * math.pi)))
+    def radius(p):
+        if name != "scan":
+            return r
+        relief = sum(math.sin(k * (u[0] * p[0] + u[1] * p[1] + u[2] * p[2]) + f) for u, k, f in waves) / math.sqrt(6)
+        return r * (1 + 0.005 * (0.9 * relief + 0.3 * rng.gauss(0, 1)))
+    def point(th, ph):
+        unit = (math.sin(th) * math.cos(ph), math.sin(th) * math.sin(ph), -math.cos(th))
+        rr = radius(tuple(r * c for c in unit))
+        return tuple(rr * c for c in unit)
+    pts = [point(0.0, 0.0)]
     for j in range(1, nv):
         th = math.pi * j / nv
         for i in range(nu):
-            ph = 2 * math.pi * i / nu
-            pts.append((r * math.sin(th) * math.cos(ph), r * math.sin(th) * math.sin(ph), -r * math.cos(th)))
-    pts.append((0.0, 0.0, r))
+            pts.append(point(th, 2 * math.pi * i / nu))
+    pts.append(point(math.pi, 0.0))
     top = len(pts) - 1
     idx = lambda j, i: 1 + (j - 1) * nu + i % nu
     tris = [(0, idx(1, i + 1), idx(1, i)) for i in range(nu)]
@@ -145,7 +165,7 @@ for d in sorted(os.listdir(root), key=lambda d: (d.split("-")[0], d)):
     summary = json.load(open(os.path.join(root, d, "summary.json")))
     command = float(open(os.path.join(root, d, "command_seconds.txt")).read())
     groups.setdefault((tag, row), []).append((run["wall_seconds"], summary["bulk_voidage"], run["pellets_fed"], command))
-order = ["sphere", "2k", "20k", "200k", "1m"]
+order = ["sphere", "2k", "20k", "200k", "1m", "scan"]
 print("| binary | pellet | runs | packing wall s | x analytic | command wall s | x analytic | bulk voidage | pellets |")
 print("|---|---|---|---|---|---|---|---|---|")
 for tag in ("new", "base"):
@@ -161,6 +181,6 @@ for tag in ("new", "base"):
         command = statistics.median(r[3] for r in runs)
         ratio = f"{wall / refWall:.2f}" if refWall else "-"
         ratioCommand = f"{command / refCommand:.2f}" if refCommand else "-"
-        name = "analytic sphere" if row == "sphere" else f"UV-sphere mesh {row}"
+        name = {"sphere": "analytic sphere", "scan": "made-up scan 500k"}.get(row, f"UV-sphere mesh {row}")
         print(f"| {tag} | {name} | {len(runs)} | {wall:.1f} | {ratio} | {command:.1f} | {ratioCommand} | {bulk:.4f} | {runs[0][2]} |")
 PY
