@@ -565,4 +565,20 @@ BedDraft draftFromBed(const Bed& bed)
 
 namespace vdbpack {
 
+std::vector<std::string> meshUnitWarnings(const Bed& bed)
+{
+    std::vector<std::string> out;
+    for (size_t n = 0; n < bed.population.kinds.size(); ++n) {
+        const PelletKind& k = bed.population.kinds[n];
+        const auto* mesh = dynamic_cast<const MeshShape*>(k.shape.get());
+        if (!mesh) continue;
+        const std::string hint = mesh->unitHint();
+        if (hint.empty()) continue;
+        out.push_back((bed.sourcePath.empty() ? std::string("bed") : "bed file '" + bed.sourcePath + "'") +
+                      ", [[pellets]] " + std::to_string(n + 1) + " (" + detail::quoteString(k.name) + "), mesh '" +
+                      mesh->path() + "': " + hint);
+    }
+    return out;
+}
+
 } // namespace vdbpack

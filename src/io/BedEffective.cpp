@@ -36,11 +36,14 @@ nlohmann::json jsonValue(ValueType type, const Value& v)
 void geometryJson(const GeometrySpec& spec, const GeometryType& type, nlohmann::json& out)
 {
     for (const GeometryKey& k : type.keys) {
+        if (k.setsKey) continue;  // folded into the number key it sets (unit -> unit_scale)
         if (k.type == ValueType::Tubes) {
             out[k.key] = nlohmann::json::array();
             for (const Tube& t : spec.tubes) out[k.key].push_back({{"x", t.x}, {"y", t.y}, {"diameter", t.diameter}});
         } else if (k.type == ValueType::Path) {
             out[k.key] = spec.file;
+        } else if (k.type == ValueType::Choice) {
+            out[k.key] = spec.text(k.key, k.defaultChoice);
         } else if (k.type == ValueType::Integer) {
             out[k.key] = int64_t(spec.number(k.key));
         } else {
@@ -58,6 +61,7 @@ std::string comment(const char* unit)
 void geometryToml(const GeometrySpec& spec, const GeometryType& type, std::ostringstream& os)
 {
     for (const GeometryKey& k : type.keys) {
+        if (k.setsKey) continue;  // folded into the number key it sets (unit -> unit_scale)
         os << k.key << " = ";
         if (k.type == ValueType::Tubes) {
             os << "[";
@@ -68,6 +72,8 @@ void geometryToml(const GeometrySpec& spec, const GeometryType& type, std::ostri
             os << (spec.tubes.empty() ? "]" : "\n]") << comment(k.unit) << "\n";
         } else if (k.type == ValueType::Path) {
             os << quoteString(spec.file) << "\n";
+        } else if (k.type == ValueType::Choice) {
+            os << quoteString(spec.text(k.key, k.defaultChoice)) << "\n";
         } else if (k.type == ValueType::Integer) {
             os << int64_t(spec.number(k.key)) << comment(k.unit) << "\n";
         } else {

@@ -221,14 +221,15 @@ bool readGeometryKeys(const toml::table& tbl, const GeometryType& type, const st
         }
         Value val;
         std::string expected, problem;
-        if (!readValue(v, gk->type, gk->unit, {}, val, expected)) problem = "expected " + expected;
-        else problem = checkValue(gk->type, gk->range, {}, val);
+        if (!readValue(v, gk->type, gk->unit, gk->choices, val, expected)) problem = "expected " + expected;
+        else problem = checkValue(gk->type, gk->range, gk->choices, val);
         if (!problem.empty()) {
             diag.add(line, keyMessage(ctx, key, nodeText(v), problem, gk->help));
             ok = false;
             continue;
         }
         if (gk->type == ValueType::Path) spec.file = resolvePath(val.text, baseDir);
+        else if (gk->type == ValueType::Choice) spec.texts[key] = val.text;
         else spec.numbers[key] = gk->type == ValueType::Integer ? double(val.integer) : val.number;
     }
     for (const GeometryKey& gk : type.keys) {
@@ -240,6 +241,20 @@ bool readGeometryKeys(const toml::table& tbl, const GeometryType& type, const st
         } else if (gk.type == ValueType::Number || gk.type == ValueType::Integer) {
             spec.numbers[gk.key] = gk.def;
         }
+    }
+    // A choice that sets a number key (unit -> unit_scale): one of the two, not both.
+    for (const GeometryKey& gk : type.keys) {
+        if (!gk.setsKey || !spec.texts.count(gk.key)) continue;
+        const std::string& choice = spec.texts[gk.key];
+        if (lines.count(gk.setsKey)) {
+            diag.add(lines[gk.key], keyMessage(ctx, gk.key, quoteString(choice), std::string("give ") + gk.key +
+                " or " + gk.setsKey + ", not both (" + gk.setsKey + " = " + shortNumber(spec.number(gk.setsKey)) +
+                " at line " + std::to_string(lines[gk.setsKey]) + ")", gk.help));
+            ok = false;
+            continue;
+        }
+        const auto it = std::find(gk.choices.begin(), gk.choices.end(), choice);
+        spec.numbers[gk.setsKey] = gk.choiceNumbers.at(size_t(it - gk.choices.begin()));
     }
     return ok;
 }
@@ -391,6 +406,12 @@ double GeometrySpec::number(const std::string& key, double fallback) const
 {
     auto it = numbers.find(key);
     return it != numbers.end() ? it->second : fallback;
+}
+
+std::string GeometrySpec::text(const std::string& key, const std::string& fallback) const
+{
+    auto it = texts.find(key);
+    return it != texts.end() ? it->second : fallback;
 }
 
 const GeometrySpec& Bed::pelletSpec(size_t n) const

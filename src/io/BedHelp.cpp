@@ -27,9 +27,13 @@ std::vector<HelpGroup> helpGroups()
         if (k.required) def = "required";
         else if (k.type == ValueType::Tubes) def = "none";
         else if (k.type == ValueType::Text) def = "the shape";
+        else if (k.type == ValueType::Choice) def = quoteString(k.defaultChoice);
         else def = shortNumber(k.def);
         const bool numeric = k.type == ValueType::Number || k.type == ValueType::Integer;
-        return HelpRow{k.key, k.unit, def, numeric ? k.range.text() : "", k.help};
+        std::string range = numeric ? k.range.text() : "";
+        if (k.type == ValueType::Choice)
+            for (size_t i = 0; i < k.choices.size(); ++i) range += (i ? " | " : "") + quoteString(k.choices[i]);
+        return HelpRow{k.key, k.unit, def, range, k.help};
     };
 
     // Scalar sections, from the options table (defaults read from a default Bed).

@@ -3,7 +3,9 @@
 /// default, valid range and meaning.
 #include "io/BedOptions.h"
 
+#include <vdbpack/Error.h>
 #include <vdbpack/container/Container.h>
+#include <vdbpack/io/BedFile.h>
 #include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/shape/AnalyticShapes.h>
 #include <vdbpack/shape/MeshShape.h>
@@ -227,6 +229,21 @@ GeometryKey optionalKey(const char* key, const char* unit, Range range, double d
     return {key, ValueType::Number, unit, range, false, def, help};
 }
 
+/// The length unit of a mesh file: sets unit_scale.
+GeometryKey unitKey()
+{
+    GeometryKey k = {"unit", ValueType::Choice, "", Range::any(), false, 0,
+                     "length unit of the file's coordinates: \"mm\", \"cm\", \"m\", \"in\" or \"um\" (sets "
+                     "unit_scale to 1, 10, 1000, 25.4 or 0.001; give one of the two)"};
+    k.choices = {"mm", "cm", "m", "in", "um"};
+    k.defaultChoice = "mm";
+    k.setsKey = "unit_scale";
+    k.choiceNumbers = {1.0, 10.0, 1000.0, 25.4, 0.001};
+    return k;
+}
+
+const char* UNIT_SCALE_HELP = "factor that turns the file's coordinates into mm (1000 for metres); or give unit";
+
 const char* WALL_HELP = "thickness of the side wall (at least one voxel)";
 const char* BASE_HELP = "thickness of the base below z = 0 (at least one voxel)";
 
@@ -260,7 +277,8 @@ std::vector<GeometryType> makeContainerTypes()
         {"mesh", "Vessel whose inner surface is a closed triangle mesh, lowest point at z = 0, bounding-box centre on the axis",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the vessel's inner surface (STL, OBJ, PLY, ...), relative to the bed file's folder"},
-          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)"),
+          unitKey(),
+          optionalKey("unit_scale", "", Range::positive(), 1.0, UNIT_SCALE_HELP),
           optionalKey("wall_thickness", "mm", Range::positive(), DEFAULT_WALL,
                       "thickness of the obstacle shell outside the mesh surface (at least one voxel)")},
          [](const GeometrySpec& s, double sample) -> ContainerPtr {
@@ -268,6 +286,18 @@ std::vector<GeometryType> makeContainerTypes()
          },
          {}},
     };
+}
+
+/// The axes of a mesh pellet's body frame.
+GeometryKey axesKey()
+{
+    GeometryKey k = {"axes", ValueType::Choice, "", Range::any(), false, 0,
+                     "body frame of the pellet, origin at its centre of mass: \"principal\" = its principal axes "
+                     "of inertia, body z along the one whose moment differs most from the other two (a cylinder's "
+                     "or a ring's axis: the tilt figures use it); \"file\" = the file's own axes"};
+    k.choices = {"principal", "file"};
+    k.defaultChoice = "principal";
+    return k;
 }
 
 /// The constructor of a lobed extrudate with @a lobes lobes.
@@ -311,17 +341,21 @@ std::vector<GeometryType> makeShapeTypes()
          }},
         {"trilobe", "Three-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}, {}, lobed(3)},
         {"quadrilobe", "Four-lobed extrudate, axis along body z", {lobeDiameter, length, centreRadius}, {}, lobed(4)},
-        {"mesh", "Closed triangle mesh; body frame = the file's frame moved so that the centre of mass is at the origin",
+        {"mesh", "Closed triangle mesh of one body; body frame at the centre of mass, along the principal axes of inertia (axes)",
          {{"file", ValueType::Path, "", Range::any(), true, 0,
            "closed triangle mesh of the pellet (STL, OBJ, PLY, ...), relative to the bed file's folder"},
-          optionalKey("unit_scale", "", Range::positive(), 1.0, "factor that turns the file's coordinates into mm (1000 for metres)"),
+          unitKey(),
+          optionalKey("unit_scale", "", Range::positive(), 1.0, UNIT_SCALE_HELP),
           optionalKey("close_holes", "mm", Range::atLeast(0), 0.0,
                       "holes of the surface up to this size across are closed with a patch (a triangle, or a fan "
                       "about the hole's centre), said in run.json; a larger hole is refused with its size and place; "
-                      "0 = an open surface is refused")},
+                      "0 = an open surface is refused"),
+          axesKey()},
          {},
          [](const GeometrySpec& s, double sample) -> ShapePtr {
-             return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), sample, s.number("close_holes", 0));
+             const MeshAxes axes = s.text("axes", "principal") == "file" ? MeshAxes::File : MeshAxes::Principal;
+             return std::make_shared<MeshShape>(s.file, s.number("unit_scale", 1), sample, s.number("close_holes", 0),
+                                                axes);
          }},
     };
 }
@@ -434,3 +468,17 @@ std::string typeNames(const std::vector<GeometryType>& types, bool quoted)
 }
 
 } // namespace vdbpack::detail
+
+namespace vdbpack {
+
+double meshUnitScale(const std::string& unit)
+{
+    const detail::GeometryKey key = detail::unitKey();
+    for (size_t i = 0; i < key.choices.size(); ++i)
+        if (key.choices[i] == unit) return key.choiceNumbers[i];
+    std::string names;
+    for (size_t i = 0; i < key.choices.size(); ++i) names += (i ? ", " : "") + detail::quoteString(key.choices[i]);
+    throw Error("unknown length unit " + detail::quoteString(unit) + ": expected one of " + names);
+}
+
+} // namespace vdbpack

@@ -87,6 +87,12 @@ struct GeometryKey {
     bool required;
     double def;        ///< default of an optional numeric key
     const char* help;
+    std::vector<std::string> choices = {};  ///< ValueType::Choice only: the allowed strings
+    const char* defaultChoice = "";         ///< ValueType::Choice only: the default when absent
+    /// A Choice that sets a number key instead (e.g. unit sets unit_scale): that key, and the
+    /// number each choice gives it. Giving both keys is an error; outputs write the number key.
+    const char* setsKey = nullptr;
+    std::vector<double> choiceNumbers = {};
 };
 
 /// A container type ("column", ...) or pellet shape ("ring", ...): its keys and its

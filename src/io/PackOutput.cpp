@@ -112,6 +112,14 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
                             {"vertices_welded_near", mesh->weldedNearCount()},
                             {"holes_closed", mesh->holesClosed()},
                             {"hole_patch_area_mm2", mesh->holePatchArea()}};
+        // The body frame in the file's coordinates: file point f = c + A b for body point b.
+        const Vec3d c = mesh->fileCentroid();
+        const Eigen::Matrix3d a = mesh->bodyAxes();
+        m["axes"] = mesh->axes() == MeshAxes::Principal ? "principal" : "file";
+        m["centre_of_mass_in_file_mm"] = {c.x(), c.y(), c.z()};
+        m["body_axes_in_file"] = {{"x", {a(0, 0), a(1, 0), a(2, 0)}},
+                                  {"y", {a(0, 1), a(1, 1), a(2, 1)}},
+                                  {"z", {a(0, 2), a(1, 2), a(2, 2)}}};
         if (mesh->resampled()) m["volume_error"] = mesh->resampleVolumeError();
         else if (!mesh->resampleNote().empty()) m["why_not_resampled"] = mesh->resampleNote();
         meshes.push_back(m);

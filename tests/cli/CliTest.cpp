@@ -329,6 +329,32 @@ TEST_F(CliTest, VoxelizeRejectsAnOutputUnderAFileBeforeAnyWork)
     EXPECT_EQ(e.out.find("voxels"), std::string::npos) << e; // failed before voxelising
 }
 
+TEST_F(CliTest, VoxelizeAMeshInItsUnitPrintsItsBodyFrame)
+{
+    // The 5 x 5 mm cylinder mesh read as centimetres: 1000 times its volume, its axis
+    // (file z) body z, and the moments of inertia per mass of a 50 x 50 mm cylinder.
+    const std::string mesh = std::string(VDBPACK_SOURCE_DIR) + "/data/meshes/cylinder-5x5.stl";
+    const Exit cm = run({"voxelize", "--mesh", mesh, "--voxel-size", "2.5", "--unit", "cm"});
+    ASSERT_EQ(cm.code, 0) << cm;
+    const Exit mm = run({"voxelize", "--mesh", mesh, "--voxel-size", "0.25"});
+    ASSERT_EQ(mm.code, 0) << mm;
+    EXPECT_NEAR(numberAfter(cm.out, "volume V"), 1000.0 * numberAfter(mm.out, "volume V"), 1.0) << cm << mm;
+    for (const char* part : {"axes principal (of inertia)", "body z = file     (+0.000000, +0.000000, +1.000000)"})
+        EXPECT_NE(cm.out.find(part), std::string::npos) << part << "\n" << cm;
+    const double izz = numberAfter(cm.out.substr(cm.out.find("body z = file")), "I/m");
+    EXPECT_NEAR(izz, 25.0 * 25.0 / 2, 0.01 * 25.0 * 25.0) << cm;  // r^2 / 2 of a (polygon) cylinder
+    const Exit file = run({"voxelize", "--mesh", mesh, "--voxel-size", "0.25", "--axes", "file"});
+    ASSERT_EQ(file.code, 0) << file;
+    EXPECT_NE(file.out.find("axes the file's"), std::string::npos) << file;
+    // One unit, given one way.
+    const Exit both = run({"voxelize", "--mesh", mesh, "--voxel-size", "0.25", "--unit", "m", "--scale", "2"});
+    EXPECT_NE(both.code, 0) << both;
+    EXPECT_NE(both.err.find("--scale excludes --unit"), std::string::npos) << both;
+    const Exit bad = run({"voxelize", "--mesh", mesh, "--voxel-size", "0.25", "--unit", "ft"});
+    EXPECT_NE(bad.code, 0) << bad;
+    EXPECT_NE(bad.err.find("ft"), std::string::npos) << bad;
+}
+
 TEST_F(CliTest, InfoRejectsAFileThatIsNotAVdb)
 {
     const Exit e = run({"info", bedPath("demo.toml")});

@@ -284,14 +284,14 @@ TEST_F(BedBuildTest, OpenOrEmptyMeshIsReportedWithItsKey)
     EXPECT_NEAR(closed.population.kinds[0].shape->volume(), 1000.0, 1e-6);
 }
 
-TEST_F(BedBuildTest, MeshInTheWrongUnitSaysWhichUnitScaleToSet)
+TEST_F(BedBuildTest, MeshInTheWrongUnitSaysWhichUnitToSet)
 {
     // A 12 mm cube written in metres (0.012 "mm"): the resolution error says why.
     write("metres.stl", cubeStl(0.012));
     const std::string msg = loadError("metres.toml", std::string(COLUMN) +
         "\n[[pellets]]\nshape = \"mesh\"\nfile = \"metres.stl\"\ncount = 4\n");
     expectContains(msg, {"too coarse for pellet kind 1", "the mesh is only 0.012 mm across: if its file is in metres, "
-                                                         "set unit_scale = 1000"});
+                                                         "set unit = \"m\""});
     // With the unit scale the same file loads, and a pellet of sensible size has no hint.
     const Bed bed = loadBedFile(write("mm.toml", std::string(COLUMN) +
         "\n[[pellets]]\nshape = \"mesh\"\nfile = \"metres.stl\"\nunit_scale = 1000\ncount = 4\n"));
@@ -301,7 +301,49 @@ TEST_F(BedBuildTest, MeshInTheWrongUnitSaysWhichUnitScaleToSet)
     EXPECT_EQ(mesh->unitHint(), "");
     // Micrometres: a 12 mm cube written as 12000.
     const MeshShape big(write("microns.stl", cubeStl(12000.0)));
-    EXPECT_NE(big.unitHint().find("if its file is in micrometres, set unit_scale = 0.001"), std::string::npos) << big.unitHint();
+    EXPECT_NE(big.unitHint().find("if its file is in micrometres, set unit = \"um\""), std::string::npos) << big.unitHint();
+}
+
+TEST_F(BedBuildTest, MeshUnitByNameIsItsUnitScale)
+{
+    // The 12 mm cube of 0.012 m, 1.2 cm, 12000 um and 12 / 25.4 in: the same pellet.
+    write("m.stl", cubeStl(0.012));
+    write("cm.stl", cubeStl(1.2));
+    write("um.stl", cubeStl(12000.0));
+    write("in.stl", cubeStl(12.0 / 25.4));
+    for (const char* unit : {"m", "cm", "um", "in"}) {
+        const Bed bed = loadBedFile(write(std::string("unit-") + unit + ".toml", std::string(COLUMN) +
+            "\n[[pellets]]\nshape = \"mesh\"\nfile = \"" + unit + ".stl\"\nunit = \"" + unit + "\"\ncount = 4\n"));
+        const auto* mesh = dynamic_cast<const MeshShape*>(bed.population.kinds[0].shape.get());
+        ASSERT_NE(mesh, nullptr) << unit;
+        EXPECT_NEAR(mesh->volume(), 1728.0, 1e-6 * 1728.0) << unit;
+        EXPECT_EQ(mesh->unitHint(), "") << unit;
+        EXPECT_TRUE(meshUnitWarnings(bed).empty()) << unit;
+        // The effective bed holds the factor the unit gave, and loads to the same bed.
+        const std::string effective = effectiveBedToml(bed);
+        EXPECT_EQ(effective.find("unit = "), std::string::npos) << effective;
+        expectSameBed(bed, loadBedFile(write(std::string("unit-") + unit + "-effective.toml", effective)));
+    }
+    EXPECT_DOUBLE_EQ(meshUnitScale("in"), 25.4);
+    EXPECT_THROW(meshUnitScale("ft"), Error);
+    // Both keys, or an unknown unit: refused at the key, with its line.
+    const std::string both = loadError("both.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"m.stl\"\nunit = \"m\"\nunit_scale = 1000\ncount = 4\n");
+    expectContains(both, {"both.toml:12: [pellets] 1 unit = \"m\": give unit or unit_scale, not both "
+                          "(unit_scale = 1000 at line 13)"});
+    const std::string typo = loadError("typo.toml", std::string(COLUMN) +
+        "\n[[pellets]]\nshape = \"mesh\"\nfile = \"m.stl\"\nunit = \"mmm\"\ncount = 4\n");
+    expectContains(typo, {"typo.toml:12: [pellets] 1 unit = \"mmm\": expected one of \"mm\", \"cm\", \"m\", \"in\" or "
+                          "\"um\" (did you mean \"mm\"?)"});
+    // A pellet that loads although its size suggests another unit: pack warns.
+    write("small.stl", cubeStl(0.8));
+    const Bed small = loadBedFile(write("small.toml",
+        "[grid]\nvoxel_size = 0.05\n\n[container]\ntype = \"column\"\ninner_diameter = 5\nheight = 5\n\n"
+        "[[pellets]]\nname = \"grain\"\nshape = \"mesh\"\nfile = \"small.stl\"\ncount = 4\n"));
+    const std::vector<std::string> warnings = meshUnitWarnings(small);
+    ASSERT_EQ(warnings.size(), 1u);
+    expectContains(warnings[0], {"small.toml", "[[pellets]] 1 (\"grain\")", "small.stl",
+                                 "the mesh is only 0.8 mm across: if its file is in metres, set unit = \"m\""});
 }
 
 TEST_F(BedBuildTest, OtherShapesAndABoxLoad)
@@ -369,6 +411,7 @@ TEST_F(BedBuildTest, EveryRowOfTheGeometryTablesBuildsItsOwnKind)
         for (const detail::GeometryKey& k : t.keys) {
             if (numbers.count(k.key)) spec.numbers[k.key] = numbers.at(k.key);
             else if (std::string(k.key) == "file") spec.file = mesh;
+            else if (k.type == detail::ValueType::Choice) spec.texts[k.key] = k.defaultChoice;
             else EXPECT_EQ(std::string(k.key), "tubes") << t.name << ": no test value for key " << k.key;
         }
         return spec;

@@ -170,6 +170,7 @@ int run(PackCliOptions& o)
 
     Bed bed = loadBedFile(o.bedFile);
     applyOverrides(bed, overrides);
+    for (const std::string& w : meshUnitWarnings(bed)) std::fprintf(stderr, "vdbpack: warning: %s\n", w.c_str());
     // A given bed to settle: its pellets are the run's, nothing more is fed.
     if (!o.from.empty()) o.startPellets = startFromPoses(o.from, bed);
     checkOutputDirectory(o.outDir);

@@ -23,6 +23,8 @@ struct VoxelizeOptions {
     std::string bedFile;
     std::string meshFile;
     double meshScale = 1.0;
+    std::string meshUnit;
+    std::string meshAxes = "principal";
     double closeHoles = 0.0;
     double voxelSize = 0;
     std::string output;
@@ -42,6 +44,17 @@ void printShape(const std::string& name, const Shape& shape, const Pose& pose, d
     std::printf("  d_ps = 6V/S         %.4f mm\n", shape.dps());
     std::printf("  bounding radius     %.4f mm\n", shape.boundingRadius());
     if (const auto* mesh = dynamic_cast<const MeshShape*>(&shape)) {
+        // The body frame in the file's coordinates (after the unit), and the moments.
+        const Vec3d c = mesh->fileCentroid();
+        const Eigen::Matrix3d a = mesh->bodyAxes();
+        const Vec3d inertia = mesh->inertiaPerMass();
+        std::printf("  body frame          origin at the COM, file (%.4f, %.4f, %.4f) mm; axes %s\n", c.x(), c.y(), c.z(),
+                    mesh->axes() == MeshAxes::Principal ? "principal (of inertia)" : "the file's");
+        for (int i = 0; i < 3; ++i)
+            std::printf("    body %c = file     (%+.6f, %+.6f, %+.6f)   I/m %.4f mm^2\n", "xyz"[i], a(0, i), a(1, i),
+                        a(2, i), inertia[i]);
+        if (const std::string hint = mesh->unitHint(); !hint.empty())
+            std::printf("  unit                %s (--unit)\n", hint.c_str());
         if (mesh->resampled()) {
             std::printf("  pose mesh           resampled, %zu triangles (file %zu), volume %+.3f %% of the file's\n",
                         mesh->poseTriangleCount(), mesh->triangleCount(), 100.0 * mesh->resampleVolumeError());
@@ -102,7 +115,9 @@ int run(const VoxelizeOptions& o)
         if (h <= 0) throw Error("--voxel-size is required with --mesh (mm per voxel, > 0)");
         // Made for the lattice, as a bed's mesh pellet is: its poses may use a mesh
         // resampled for it.
-        shape = std::make_shared<MeshShape>(o.meshFile, o.meshScale, h, o.closeHoles);
+        const double scale = o.meshUnit.empty() ? o.meshScale : meshUnitScale(o.meshUnit);
+        shape = std::make_shared<MeshShape>(o.meshFile, scale, h, o.closeHoles,
+                                            o.meshAxes == "file" ? MeshAxes::File : MeshAxes::Principal);
         name = o.meshFile;
     }
 
@@ -143,7 +158,15 @@ Runner addVoxelizeCommand(CLI::App& app)
     auto bed = sub->add_option("bed", o->bedFile, "bed file (TOML)")->check(CLI::ExistingFile);
     auto mesh = sub->add_option("--mesh", o->meshFile, "voxelise this mesh file (STL, OBJ, PLY, ...) instead of a bed's pellet")->check(CLI::ExistingFile);
     bed->excludes(mesh);
-    sub->add_option("--scale", o->meshScale, "unit scale of --mesh: file units times scale = mm")->needs(mesh);
+    auto scale = sub->add_option("--scale", o->meshScale, "unit scale of --mesh: file units times scale = mm")->needs(mesh);
+    sub->add_option("--unit", o->meshUnit, "length unit of --mesh's file (instead of --scale)")
+        ->check(CLI::IsMember({"mm", "cm", "m", "in", "um"}))
+        ->excludes(scale)
+        ->needs(mesh);
+    sub->add_option("--axes", o->meshAxes, "body frame of --mesh: its principal axes of inertia, or the file's axes")
+        ->check(CLI::IsMember({"principal", "file"}))
+        ->capture_default_str()
+        ->needs(mesh);
     sub->add_option("--close-holes", o->closeHoles, "close holes of --mesh up to this size (mm across); 0: refuse an open mesh")
         ->check(CLI::NonNegativeNumber)
         ->needs(mesh);

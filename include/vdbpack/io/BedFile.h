@@ -27,11 +27,14 @@ namespace vdbpack {
 struct GeometrySpec {
     std::string type;                      ///< "column", "box", "mesh"; "sphere", "ring", ...
     std::map<std::string, double> numbers; ///< numeric keys by bed-file name (mm, counts, scale)
+    std::map<std::string, std::string> texts; ///< choice keys given in the file (e.g. axes)
     std::string file;                      ///< mesh file as an absolute path ("" when none)
     std::vector<Tube> tubes;               ///< internal tubes of a column
 
     /// @return numbers[key], or @a fallback when the key is absent
     double number(const std::string& key, double fallback = 0) const;
+    /// @return texts[key], or @a fallback when the key is absent
+    std::string text(const std::string& key, const std::string& fallback = "") const;
 };
 
 /// A complete, validated bed description: what the engine needs (PackInput), where it
@@ -49,6 +52,16 @@ struct Bed : PackInput {
     /// @return pelletSpecs[n], or an empty spec (type "") for a kind made in code
     const GeometrySpec& pelletSpec(size_t n) const;
 };
+
+/// @return mm per unit of a mesh file's length unit as the bed file's unit key names it
+///         ("mm", "cm", "m", "in", "um")
+/// @throws Error for another name, listing the names
+double meshUnitScale(const std::string& unit);
+
+/// @return one warning per mesh pellet kind whose size suggests that its file is in
+///         another unit than the bed file says (MeshShape::unitHint()), naming the bed
+///         file, the kind and the unit to set
+std::vector<std::string> meshUnitWarnings(const Bed& bed);
 
 /// Read and validate a bed file. Relative mesh paths are resolved against the file's folder.
 /// @throws BedFileError (all problems of the file in one message)
