@@ -110,6 +110,7 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
                             {"pose_triangles", mesh->poseTriangleCount()},
                             {"resampled", mesh->resampled()},
                             {"vertices_welded_near", mesh->weldedNearCount()},
+                            {"crossing_surfaces_united", mesh->crossingSurfaces()},
                             {"holes_closed", mesh->holesClosed()},
                             {"hole_patch_area_mm2", mesh->holePatchArea()}};
         // The body frame in the file's coordinates: file point f = c + A b for body point b.

@@ -212,6 +212,9 @@ struct MeshShape::Impl {
     size_t weldedNear = 0;  // vertices loadMesh() welded within its tolerance, not exactly equal
     size_t holesClosed = 0;  // holes loadMesh() closed (close_holes), and the patches' area
     double holePatchArea = 0;
+    // Surfaces of the file that crossed each other, remeshed as their union (unionMesh()).
+    size_t crossingSurfaces = 0;
+    double unionSpacing = 0, fileTriangleVolume = 0;
     std::unique_ptr<detail::BodyMesh> mesh;  // body frame: for the poses (file's or resampled)
     std::unique_ptr<detail::BodyCrossings> body;  // the file's mesh: contains(), insideRuns()
     // Resampling (MeshShape::Resampling): the lattice it was decided for, whether the
@@ -234,7 +237,7 @@ struct Resampled {
 /// The closed mesh of the polygons volumeToMesh made (quads split along a diagonal),
 /// welded, checked and turned outwards; throws MeshError when it is not closed.
 TriangleMesh polygonMesh(const std::vector<openvdb::Vec3s>& points, const std::vector<openvdb::Vec3I>& triangles,
-                         const std::vector<openvdb::Vec4I>& quads)
+                         const std::vector<openvdb::Vec4I>& quads, const std::string& name = "the resampled mesh")
 {
     TriangleMesh m;
     m.points.reserve(points.size());
@@ -246,8 +249,39 @@ TriangleMesh polygonMesh(const std::vector<openvdb::Vec3s>& points, const std::v
         m.triangles.push_back({q[0], q[2], q[3]});
     }
     weldVertices(m);
-    validateMesh(m, "the resampled mesh");
+    validateMesh(m, name);
     return m;
+}
+
+/// The level-set spacing of unionMesh(): 1/400 of the mesh's bounding-box diagonal, and at
+/// most a sixth of the lattice voxel @a h (when h > 0).
+double unionSpacing(const TriangleMesh& mesh, double h)
+{
+    const Bounds box = mesh.bounds();
+    const double spacing = (box.max - box.min).norm() / 400.0;
+    return h > 0 ? std::min(spacing, h / 6.0) : spacing;
+}
+
+/// The union of closed surfaces that cross each other: the mesh as a level set at
+/// @a spacing (openvdb::tools::meshToLevelSet signs a voxel inside when it is enclosed,
+/// so the region inside any of the surfaces is inside), meshed again without adaptivity.
+/// @throws MeshError naming @a name when the level set gives no closed surface
+TriangleMesh unionMesh(const TriangleMesh& mesh, double spacing, const std::string& name)
+{
+    using namespace openvdb;
+    std::vector<Vec3s> points;
+    points.reserve(mesh.points.size());
+    for (const Vec3d& p : mesh.points) points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+    std::vector<Vec3I> triangles;
+    triangles.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    const math::Transform::Ptr xform = math::Transform::createLinearTransform(spacing);
+    const FloatGrid::Ptr grid = tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, std::vector<Vec4I>(), 3.0f);
+    std::vector<Vec3s> op;
+    std::vector<Vec3I> ot;
+    std::vector<Vec4I> oq;
+    tools::volumeToMesh(*grid, op, ot, oq, 0.0, 0.0);
+    return polygonMesh(op, ot, oq, name + " (the union of its crossing surfaces)");
 }
 
 Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double h)
@@ -327,7 +361,16 @@ MeshShape::MeshShape(const std::string& path, double unitScale, double voxelSize
     // Read, check and move the mesh to its body frame (COM at the origin, axes along the
     // principal axes of inertia unless the file's are asked for).
     TriangleMesh mesh = loadMesh(path, unitScale, closeHoles);
-    checkOneBody(mesh, path);
+    // Shells that cross (merged without a boolean union): the body is their union.
+    if (const size_t crossing = checkOneBody(mesh, path); crossing > 0) {
+        m.crossingSurfaces = crossing;
+        m.fileTriangleVolume = meshProperties(mesh).volume;
+        m.unionSpacing = unionSpacing(mesh, voxelSize);
+        const size_t welded = mesh.weldedNear, holes = mesh.holesClosed;
+        const double patches = mesh.holePatchArea;
+        mesh = unionMesh(mesh, m.unionSpacing, path);
+        mesh.weldedNear = welded, mesh.holesClosed = holes, mesh.holePatchArea = patches;
+    }
     const MeshProperties fileProps = meshProperties(mesh);
     m.fileCentroid = fileProps.centroid;
     if (axes == MeshAxes::Principal) m.bodyAxes = principalAxes(fileProps.covariance);
@@ -402,6 +445,10 @@ std::string MeshShape::describe() const
         os << "; " << m.weldedNear << (m.weldedNear == 1 ? " vertex" : " vertices")
            << " welded to a neighbour within " << WELD_TOLERANCE << " of its size";
     if (const std::string hint = unitHint(); !hint.empty()) os << "; " << hint;
+    if (m.crossingSurfaces > 0)
+        os << "; " << m.crossingSurfaces << " surfaces crossed each other: the solid is their union, remeshed from "
+           << "a level set at " << m.unionSpacing << " mm (" << m.triangles << " triangles; the file's triangles "
+           << "enclose " << m.fileTriangleVolume << " mm^3, counting the overlap twice)";
     if (m.holesClosed > 0)
         os << "; " << m.holesClosed << (m.holesClosed == 1 ? " hole" : " holes") << " closed with patches of "
            << m.holePatchArea << " mm^2 (" << 100.0 * m.holePatchArea / m.props.area << " % of the surface)";
@@ -431,6 +478,7 @@ Vec3d MeshShape::inertiaPerMass() const
 }
 size_t MeshShape::triangleCount() const { return mImpl->triangles; }
 size_t MeshShape::weldedNearCount() const { return mImpl->weldedNear; }
+size_t MeshShape::crossingSurfaces() const { return mImpl->crossingSurfaces; }
 
 std::string MeshShape::unitHint() const
 {

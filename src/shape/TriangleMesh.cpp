@@ -552,7 +552,7 @@ Eigen::Matrix3d principalAxes(const Eigen::Matrix3d& covariance)
     return r;
 }
 
-void checkOneBody(const TriangleMesh& mesh, const std::string& name)
+size_t checkOneBody(const TriangleMesh& mesh, const std::string& name)
 {
     // Connected surfaces: triangles joined through shared vertices (union-find).
     std::vector<uint32_t> parent(mesh.points.size());
@@ -583,7 +583,7 @@ void checkOneBody(const TriangleMesh& mesh, const std::string& name)
         }
         s.triangles.push_back(ti);
     }
-    if (surfaces.size() <= 1) return;
+    if (surfaces.size() <= 1) return 0;
 
     auto separate = [&](const std::vector<size_t>& outer) {
         std::ostringstream msg;
@@ -600,12 +600,18 @@ void checkOneBody(const TriangleMesh& mesh, const std::string& name)
         separate(all);
     }
     // Each surface inside another (all of a few of its vertices inside), outside all, or
-    // across one (some vertices inside, some not).
-    std::vector<size_t> outer;
+    // across one (some vertices inside, some not). Surfaces that cross are one body with
+    // the surfaces they cross (union-find over the surfaces).
+    std::vector<size_t> group(surfaces.size());
+    for (size_t i = 0; i < group.size(); ++i) group[i] = i;
+    auto top = [&](size_t i) {
+        while (group[i] != i) i = group[i] = group[group[i]];
+        return i;
+    };
+    std::vector<bool> crosses(surfaces.size(), false), within(surfaces.size(), false);
     for (size_t i = 0; i < surfaces.size(); ++i) {
         const Surface& s = surfaces[i];
-        bool within = false;
-        for (size_t j = 0; j < surfaces.size() && !within; ++j) {
+        for (size_t j = 0; j < surfaces.size(); ++j) {
             if (j == i) continue;
             const Surface& o = surfaces[j];
             const bool boxWithin = (s.box.min.array() >= o.box.min.array()).all() &&
@@ -618,20 +624,23 @@ void checkOneBody(const TriangleMesh& mesh, const std::string& name)
             for (size_t t = 0; t < s.triangles.size(); t += step, ++tested)
                 in += insideSurface(mesh, o, mesh.points[mesh.triangles[s.triangles[t]][0]]);
             if (in == tested && boxWithin) {
-                within = true;
+                within[i] = true;
             } else if (in > 0) {
-                const Vec3d c = 0.5 * (s.box.min + s.box.max);
-                std::ostringstream msg;
-                msg << quoted(name) << ": the surfaces of two bodies cross each other (" << describeSurface(s, i + 1)
-                    << "; " << describeSurface(o, j + 1) << "), so the solid is not defined; merge them into one "
-                    << "closed surface (a boolean union) or keep one; near (" << c.x() << ", " << c.y() << ", "
-                    << c.z() << ") mm";
-                throw MeshError(msg.str());
+                crosses[i] = crosses[j] = true;
+                group[top(i)] = top(j);
             }
         }
-        if (!within) outer.push_back(i);
+    }
+    // The bodies: one per group of crossing surfaces that is not inside another surface.
+    std::vector<size_t> outer;
+    std::vector<bool> counted(surfaces.size(), false);
+    for (size_t i = 0; i < surfaces.size(); ++i) {
+        if (within[i] || counted[top(i)]) continue;
+        counted[top(i)] = true;
+        outer.push_back(i);
     }
     if (outer.size() > 1) separate(outer);
+    return size_t(std::count(crosses.begin(), crosses.end(), true));
 }
 
 void writeStl(const std::string& path, const TriangleMesh& mesh, bool binary)

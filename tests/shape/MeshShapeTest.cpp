@@ -458,18 +458,38 @@ TEST(MeshBody, AnInnerVoidIsPartOfTheBody)
     EXPECT_NEAR(MeshShape(dir.file("nested.obj")).volume(), 57.0, 1e-9);
 }
 
-TEST(MeshBody, SurfacesThatCrossAreRefused)
+TEST(MeshBody, SurfacesThatCrossAreOneBodyTheirUnion)
 {
+    // Two 2 mm cubes overlapping in a 1 mm cube: 15 mm^3 as their union, not the 16 mm^3
+    // the file's triangles enclose counting the overlap twice.
     TempDir dir("cross");
     writeObjects(dir.file("overlap.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(2, 2, 2)),
                                            makeBoxMesh(Vec3d(1, 1, 1), Vec3d(3, 3, 3))});
-    try {
-        MeshShape shape(dir.file("overlap.obj"));
-        FAIL() << "two overlapping boxes were taken as one pellet";
-    } catch (const MeshError& e) {
-        EXPECT_NE(std::string(e.what()).find("overlap.obj': the surfaces of two bodies cross each other"),
-                  std::string::npos) << e.what();
-    }
+    const MeshShape u(dir.file("overlap.obj"));
+    EXPECT_EQ(u.crossingSurfaces(), 2u);
+    EXPECT_NEAR(u.volume(), 15.0, 0.005 * 15.0) << u.describe();
+    EXPECT_NEAR((u.fileCentroid() - Vec3d(1.5, 1.5, 1.5)).norm(), 0.0, 0.01);
+    // Inside the overlap, inside each cube alone, outside both.
+    const Vec3d c = u.fileCentroid();
+    for (const Vec3d& p : {Vec3d(1.5, 1.5, 1.5), Vec3d(0.5, 0.5, 0.5), Vec3d(2.5, 2.5, 2.5)})
+        EXPECT_TRUE(u.contains(u.bodyAxes().transpose() * (p - c))) << p.transpose();
+    for (const Vec3d& p : {Vec3d(2.5, 0.5, 0.5), Vec3d(0.5, 2.5, 2.5)})
+        EXPECT_FALSE(u.contains(u.bodyAxes().transpose() * (p - c))) << p.transpose();
+    EXPECT_NE(u.describe().find("2 surfaces crossed each other: the solid is their union"), std::string::npos)
+        << u.describe();
+    EXPECT_NE(u.describe().find("counting the overlap twice"), std::string::npos) << u.describe();
+    // Crossing shells beside a separate body: still refused as two bodies.
+    writeObjects(dir.file("and-one.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(2, 2, 2)),
+                                           makeBoxMesh(Vec3d(1, 1, 1), Vec3d(3, 3, 3)),
+                                           makeBoxMesh(Vec3d(6, 0, 0), Vec3d(7, 1, 1))});
+    EXPECT_THROW(MeshShape(dir.file("and-one.obj")), MeshError);
+    // A surface inside another crosses nothing: a hollow cube keeps its own triangles.
+    TriangleMesh cavity = makeBoxMesh(Vec3d(1, 1, 1), Vec3d(3, 3, 3));
+    for (auto& t : cavity.triangles) std::swap(t[1], t[2]);
+    writeObjects(dir.file("hollow.obj"), {makeBoxMesh(Vec3d(0, 0, 0), Vec3d(4, 4, 4)), cavity});
+    const MeshShape hollow(dir.file("hollow.obj"));
+    EXPECT_EQ(hollow.crossingSurfaces(), 0u);
+    EXPECT_EQ(hollow.triangleCount(), 24u);
 }
 
 TEST(MeshBody, PrincipalAxesPutAPelletsAxisAlongBodyZ)

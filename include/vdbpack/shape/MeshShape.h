@@ -8,8 +8,11 @@
 /// most from the other two (principalAxes(): a cylinder's or a ring's axis, so that the
 /// tilt figures mean what they mean for the analytic shapes); MeshAxes::File keeps the
 /// file's axes. fileCentroid() and bodyAxes() give the frame in the file's coordinates.
-/// A file that holds separate bodies, or surfaces that cross each other, is refused
-/// (checkOneBody()).
+/// A file that holds separate bodies is refused (checkOneBody()); one whose closed
+/// surfaces cross each other (shells merged without a boolean union) is their union: the
+/// mesh becomes a level set at 1/400 of its bounding-box diagonal (at most h/6 of a
+/// lattice h) and that a mesh again, which then stands for the file's mesh everywhere
+/// (volume, contains(), the poses), said in describe().
 /// The solid is the mesh's own polyhedron, by crossing parity: a point is inside when the
 /// line through it along z (body z for contains() and insideRuns(), world z for the
 /// voxeliser) crosses the mesh an odd number of times at or below it. The crossings are
@@ -113,6 +116,9 @@ public:
     /// @return vertices of the file welded to a neighbour within WELD_TOLERANCE of the
     ///         mesh's size although not exactly equal (a seam a rounding error apart)
     size_t weldedNearCount() const;
+    /// @return surfaces of the file that crossed another one (their union was remeshed);
+    ///         0 for a file of one body's surfaces
+    size_t crossingSurfaces() const;
     /// @return a hint when the mesh's size suggests that its file is in another unit than
     ///         the unit scale makes of it (largest extent under 1 mm: metres, centimetres
     ///         or inches; over 1000 mm: micrometres), naming the unit_scale to set; else ""

@@ -115,11 +115,13 @@ constexpr double PRINCIPAL_TOLERANCE = 1e-6;
 
 /// Check that a closed mesh bounds one body: its triangles form one connected surface,
 /// or several of which every one but the outermost lies inside another (a pellet with an
-/// inner void, or a body within such a void).
+/// inner void, or a body within such a void), or surfaces that cross each other (shells
+/// merged without a boolean union: one body only as their union, see MeshShape).
 /// @param name  the file name used in error messages
+/// @return the number of surfaces that cross another one (0 when none do)
 /// @throws MeshError naming @a name when it holds separate bodies (their count, triangles,
-///         sizes and places) or two surfaces that cross each other (with the place)
-void checkOneBody(const TriangleMesh& mesh, const std::string& name);
+///         sizes and places)
+size_t checkOneBody(const TriangleMesh& mesh, const std::string& name);
 
 /// Write @a mesh as STL (units as stored, i.e. mm).
 /// @param path    output file
