@@ -26,6 +26,7 @@ add_library(vdbpack STATIC
   io/StartPoses.cpp
   io/PackOutput.cpp
   io/Replicates.cpp
+  io/CompareInputs.cpp
   io/SurfaceExport.cpp io/SurfaceLevelSets.cpp io/SurfaceContacts.cpp io/SurfaceTreatment.cpp io/SurfaceMesh.cpp
   io/MeshWrite.cpp
   packing/PackParams.cpp
@@ -42,7 +43,7 @@ add_library(vdbpack STATIC
   packing/Commit.cpp
   packing/Feeder.cpp
   packing/Packer.cpp
-  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp
+  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp analysis/Compare.cpp analysis/CompareReport.cpp
 )
 add_library(vdbpack::vdbpack ALIAS vdbpack)
 target_include_directories(vdbpack

@@ -39,9 +39,9 @@ struct Table {
     }
 };
 
-Table readTable(const std::string& path)
+/// The table of CSV @a text; @a path names it in messages.
+Table parseTable(const std::string& text, const std::string& path)
 {
-    const std::string text = readFile(path);
     Table t;
     std::vector<std::string> names;
     forEachLine(text, [&](const std::string& line, size_t lineNo) {
@@ -78,6 +78,8 @@ Table readTable(const std::string& path)
     if (names.empty()) throw IoError(path + ": empty file");
     return t;
 }
+
+Table readTable(const std::string& path) { return parseTable(readFile(path), path); }
 
 nlohmann::json readJson(const std::string& path)
 {
@@ -119,27 +121,13 @@ struct Run {
     Table radial, axial;
 };
 
-} // namespace
 
-AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::string& outDir, const WriteOptions& options)
+/// The aggregate of @a runs (at least one): the figures, the profiles ring by ring and
+/// slice by slice, the orientation histograms.
+AggregateResult aggregate(const std::vector<Run>& runs)
 {
-    if (dirs.empty()) throw AnalysisError("aggregate: no run folders given");
-    std::vector<Run> runs;
-    for (const std::string& d : dirs) {
-        Run r;
-        r.dir = d;
-        const fs::path p(d);
-        for (const char* name : {"summary.json", "radial.csv", "axial.csv"})
-            if (!fs::exists(p / name))
-                throw IoError(d + ": no " + name + " (run `vdbpack analyze` on the bed of this folder first)");
-        r.summary = readJson((p / "summary.json").string());
-        r.radial = readTable((p / "radial.csv").string());
-        r.axial = readTable((p / "axial.csv").string());
-        runs.push_back(std::move(r));
-    }
-
     AggregateResult a;
-    a.runs = dirs;
+    for (const Run& r : runs) a.runs.push_back(r.dir);
     const Run& first = runs[0];
     const nlohmann::json& g0 = first.summary.at("geometry");
     a.geometry.voxelSize = number(first.summary, "/geometry/voxel_size_mm");
@@ -235,43 +223,7 @@ AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::s
     }
 
     // Bulk figures across runs.
-    static const std::pair<const char*, const char*> FIGURES[] = {
-        {"/bulk_voidage", "bulk voidage"},
-        {"/bulk_voidage_stdev", "stdev of the slices within a bed"},
-        {"/overall_voidage", "overall voidage below H"},
-        {"/packing_height_mm", "packing height H (mm)"},
-        {"/bulk_z0_mm", "bulk region bottom (mm)"},
-        {"/bulk_z1_mm", "bulk region top (mm)"},
-        {"/radial_first_minimum/wall_distance_dpv", "radial first minimum, distance from the wall (d_pv)"},
-        {"/radial_first_minimum/voidage", "radial first minimum, voidage"},
-        {"/radial_first_peak/wall_distance_dpv", "radial first peak, distance from the wall (d_pv)"},
-        {"/radial_first_peak/voidage", "radial first peak, voidage"},
-        {"/contacts/pellets", "pellets in the packing"},
-        {"/contacts/coordination_number", "coordination number"},
-        {"/contacts/coordination_number_interior", "coordination number, interior pellets"},
-        {"/orientation/all/mean_deg", "mean tilt of the pellet axes (degrees)"},
-        {"/orientation/wall/mean_deg", "mean tilt in the wall layer (degrees)"},
-        {"/structure/wall_0_5_dpv_voidage", "voidage within 0.5 d_pv of the wall (bulk)"},
-        {"/structure/wall_1_dpv_voidage", "voidage within 1 d_pv of the wall (bulk)"},
-        {"/structure/core_voidage", "voidage of the core, beyond 1 d_pv (bulk)"},
-        {"/structure/tube_0_5_dpv_voidage", "voidage within 0.5 d_pv of a tube (bulk)"},
-        {"/structure/tube_1_dpv_voidage", "voidage within 1 d_pv of a tube (bulk)"},
-        {"/structure/envelope_solid_share", "envelope solid share"},
-        {"/structure/hole_fill/bulk/mean", "hole fill of the bulk pellets, mean (fraction of the hole)"},
-        {"/structure/hole_fill/bulk/above_1pct", "bulk pellets with more than 1 % of the hole filled (fraction)"},
-        {"/structure/hole_fill/bulk/above_5pct", "bulk pellets with more than 5 % of the hole filled (fraction)"},
-        {"/structure/hole_fill/bulk/max", "largest hole fill of a bulk pellet (fraction)"},
-        {"/structure/tilt/share_50_70", "bulk pellets tilted 50-70 degrees (fraction)"},
-        {"/structure/tilt/fractions/0", "bulk pellets tilted 0-15 degrees (fraction)"},
-        {"/structure/tilt/fractions/1", "bulk pellets tilted 15-30 degrees (fraction)"},
-        {"/structure/tilt/fractions/2", "bulk pellets tilted 30-45 degrees (fraction)"},
-        {"/structure/tilt/fractions/3", "bulk pellets tilted 45-60 degrees (fraction)"},
-        {"/structure/tilt/fractions/4", "bulk pellets tilted 60-75 degrees (fraction)"},
-        {"/structure/tilt/fractions/5", "bulk pellets tilted 75-90 degrees (fraction)"},
-        {"/pose_table/shared_percent", "voxels claimed by two pellets (% of the solid)"},
-        {"/pose_table/container_percent", "pellet voxels in the container walls, base or tubes (% of the solid)"},
-    };
-    for (const auto& [key, label] : FIGURES) {
+    for (const auto& [key, label] : detail::runFigureKeys()) {
         RunFigure f;
         f.key = key;
         f.label = label;
@@ -307,6 +259,95 @@ AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::s
         a.orientation.all.meanDeg = a.orientation.all.total ? sumAll / double(a.orientation.all.total) : NaN;
         a.orientation.wall.meanDeg = a.orientation.wall.total ? sumWall / double(a.orientation.wall.total) : NaN;
     }
+
+    return a;
+}
+
+Run runOf(const VoidageResult& r, const std::string& name)
+{
+    Run run;
+    run.dir = name;
+    run.summary = summaryJson(r);
+    run.radial = parseTable(detail::radialCsv(r.radial, {}, 1), name + " (radial profile)");
+    run.axial = parseTable(detail::axialCsv(r.axial, {}, {}), name + " (axial profile)");
+    return run;
+}
+
+} // namespace
+
+namespace detail {
+
+const std::vector<std::pair<std::string, std::string>>& runFigureKeys()
+{
+    static const std::vector<std::pair<std::string, std::string>> FIGURES = {
+    {"/bulk_voidage", "bulk voidage"},
+    {"/bulk_voidage_stdev", "stdev of the slices within a bed"},
+    {"/overall_voidage", "overall voidage below H"},
+    {"/packing_height_mm", "packing height H (mm)"},
+    {"/bulk_z0_mm", "bulk region bottom (mm)"},
+    {"/bulk_z1_mm", "bulk region top (mm)"},
+    {"/radial_first_minimum/wall_distance_dpv", "radial first minimum, distance from the wall (d_pv)"},
+    {"/radial_first_minimum/voidage", "radial first minimum, voidage"},
+    {"/radial_first_peak/wall_distance_dpv", "radial first peak, distance from the wall (d_pv)"},
+    {"/radial_first_peak/voidage", "radial first peak, voidage"},
+    {"/contacts/pellets", "pellets in the packing"},
+    {"/contacts/coordination_number", "coordination number"},
+    {"/contacts/coordination_number_interior", "coordination number, interior pellets"},
+    {"/orientation/all/mean_deg", "mean tilt of the pellet axes (degrees)"},
+    {"/orientation/wall/mean_deg", "mean tilt in the wall layer (degrees)"},
+    {"/structure/wall_0_5_dpv_voidage", "voidage within 0.5 d_pv of the wall (bulk)"},
+    {"/structure/wall_1_dpv_voidage", "voidage within 1 d_pv of the wall (bulk)"},
+    {"/structure/core_voidage", "voidage of the core, beyond 1 d_pv (bulk)"},
+    {"/structure/tube_0_5_dpv_voidage", "voidage within 0.5 d_pv of a tube (bulk)"},
+    {"/structure/tube_1_dpv_voidage", "voidage within 1 d_pv of a tube (bulk)"},
+    {"/structure/envelope_solid_share", "envelope solid share"},
+    {"/structure/hole_fill/bulk/mean", "hole fill of the bulk pellets, mean (fraction of the hole)"},
+    {"/structure/hole_fill/bulk/above_1pct", "bulk pellets with more than 1 % of the hole filled (fraction)"},
+    {"/structure/hole_fill/bulk/above_5pct", "bulk pellets with more than 5 % of the hole filled (fraction)"},
+    {"/structure/hole_fill/bulk/max", "largest hole fill of a bulk pellet (fraction)"},
+    {"/structure/tilt/share_50_70", "bulk pellets tilted 50-70 degrees (fraction)"},
+    {"/structure/tilt/fractions/0", "bulk pellets tilted 0-15 degrees (fraction)"},
+    {"/structure/tilt/fractions/1", "bulk pellets tilted 15-30 degrees (fraction)"},
+    {"/structure/tilt/fractions/2", "bulk pellets tilted 30-45 degrees (fraction)"},
+    {"/structure/tilt/fractions/3", "bulk pellets tilted 45-60 degrees (fraction)"},
+    {"/structure/tilt/fractions/4", "bulk pellets tilted 60-75 degrees (fraction)"},
+    {"/structure/tilt/fractions/5", "bulk pellets tilted 75-90 degrees (fraction)"},
+    {"/pose_table/shared_percent", "voxels claimed by two pellets (% of the solid)"},
+    {"/pose_table/container_percent", "pellet voxels in the container walls, base or tubes (% of the solid)"},
+    };
+    return FIGURES;
+}
+
+} // namespace detail
+
+AggregateResult aggregateResults(const std::vector<VoidageResult>& results, const std::vector<std::string>& names)
+{
+    if (results.empty()) throw AnalysisError("aggregate: no analysed beds given");
+    if (names.size() != results.size()) throw AnalysisError("aggregate: " + std::to_string(results.size()) + " beds but " +
+                                                            std::to_string(names.size()) + " names");
+    std::vector<Run> runs;
+    for (size_t n = 0; n < results.size(); ++n) runs.push_back(runOf(results[n], names[n]));
+    return aggregate(runs);
+}
+
+AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::string& outDir, const WriteOptions& options)
+{
+    if (dirs.empty()) throw AnalysisError("aggregate: no run folders given");
+    std::vector<Run> runs;
+    for (const std::string& d : dirs) {
+        Run r;
+        r.dir = d;
+        const fs::path p(d);
+        for (const char* name : {"summary.json", "radial.csv", "axial.csv"})
+            if (!fs::exists(p / name))
+                throw IoError(d + ": no " + name + " (run `vdbpack analyze` on the bed of this folder first)");
+        r.summary = readJson((p / "summary.json").string());
+        r.radial = readTable((p / "radial.csv").string());
+        r.axial = readTable((p / "axial.csv").string());
+        runs.push_back(std::move(r));
+    }
+    const AggregateResult a = aggregate(runs);
+    const Run& first = runs[0];
 
     // Files.
     checkOutputDirectory(outDir);

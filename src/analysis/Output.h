@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vdbpack::detail {
@@ -31,6 +32,9 @@ nlohmann::json poseBedJson(const PoseBedStats& p, double voxelSize);
 std::string structureText(const VoidageResult& r);
 /// The rows (<tr>...</tr>) of the structure table of report.html
 std::string structureReportRows(const VoidageResult& r);
+/// The bulk figures that aggregateRuns() averages: summary.json key (a JSON pointer) and
+/// label with unit, in the order of the reports
+const std::vector<std::pair<std::string, std::string>>& runFigureKeys();
 /// Write each image into @a dir under its name; append the paths to @a written.
 void writePictures(const std::filesystem::path& dir, const std::vector<VoidageResult::Image>& images,
                    std::vector<std::string>& written);

@@ -27,6 +27,7 @@ Runner addInfoCommand(CLI::App& app);
 Runner addPackCommand(CLI::App& app);
 Runner addAnalyzeCommand(CLI::App& app);
 Runner addAggregateCommand(CLI::App& app);
+Runner addCompareCommand(CLI::App& app);
 Runner addExportCommand(CLI::App& app);
 Runner addParamsCommand(CLI::App& app);
 

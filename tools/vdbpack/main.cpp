@@ -23,6 +23,7 @@ int main(int argc, char** argv)
     add(cli::addPackCommand(app));
     add(cli::addAnalyzeCommand(app));
     add(cli::addAggregateCommand(app));
+    add(cli::addCompareCommand(app));
     add(cli::addExportCommand(app));
     add(cli::addParamsCommand(app));
     try {

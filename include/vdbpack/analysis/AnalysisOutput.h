@@ -67,4 +67,10 @@ struct AggregateResult {
 AggregateResult aggregateRuns(const std::vector<std::string>& dirs, const std::string& outDir,
                               const WriteOptions& options = {});
 
+/// The same aggregate as aggregateRuns() of analyses in memory, written nowhere: the
+/// figures and profiles of @a results as summaryJson() and the CSV files of
+/// writeAnalysis() hold them. @a names name the runs (AggregateResult::runs, messages).
+/// @throws AnalysisError when @a results is empty or the runs do not match
+AggregateResult aggregateResults(const std::vector<VoidageResult>& results, const std::vector<std::string>& names);
+
 } // namespace vdbpack
