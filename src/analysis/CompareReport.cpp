@@ -8,6 +8,7 @@
 
 #include <vdbpack/Version.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -157,6 +158,7 @@ std::string axialPlot(const Comparison& c)
     p.xMin = 0;
     p.yMin = 0;
     p.yMax = 1.05;
+    double xMax = 0;
     for (size_t n = 0; n < c.beds.size(); ++n) {
         const AggregateResult& r = c.beds[n].result;
         PlotSeries s;
@@ -164,6 +166,7 @@ std::string axialPlot(const Comparison& c)
         s.colour = colour(n);
         s.markers = r.axial.size() < 150;
         for (size_t k = 0; k < r.axial.size(); ++k) {
+            xMax = std::max(xMax, r.axial[k].z1 * scale);
             s.x.push_back(r.axial[k].z * scale);
             s.y.push_back(r.axial[k].voidage);
             if (r.runs.size() > 1) {
@@ -173,6 +176,7 @@ std::string axialPlot(const Comparison& c)
         }
         p.series.push_back(s);
     }
+    if (xMax > 0) p.xMax = xMax;
     return svgPlot(p);
 }
 
