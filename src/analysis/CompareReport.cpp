@@ -78,11 +78,11 @@ void distanceAxis(PlotSpec& p, double dpv, const char* what)
     }
 }
 
+/// The legend names a bed by its label (the beds table gives its input and colour).
 std::string legendName(const ComparedBed& b)
 {
-    std::string s = b.label + " " + b.input;
-    if (s.size() > 26) s = b.label + " ..." + b.input.substr(b.input.size() - 20);
-    return s;
+    const size_t runs = b.result.runs.size();
+    return runs > 1 ? b.label + " (mean of " + std::to_string(runs) + " runs)" : b.label;
 }
 
 std::string radialPlot(const Comparison& c)
@@ -133,7 +133,7 @@ std::string radialDifferencePlot(const Comparison& c)
     for (size_t n = 1; n < c.beds.size(); ++n) {
         const AggregateResult& r = c.beds[n].result;
         PlotSeries s;
-        s.label = c.beds[n].label + " - " + c.beds.front().label + ", rms " + f(c.radialRms[n], 3);
+        s.label = c.beds[n].label + ", rms " + f(c.radialRms[n], 2);
         s.colour = colour(n);
         s.markers = true;
         for (size_t k = 0; k < r.radial.size() && k < a.radial.size(); ++k) {
