@@ -190,7 +190,8 @@ TEST_F(CompareCli, AVdbAgainstItsPoseTableAndAnotherLattice)
     // The pose table voxelised with the bed's own shapes and lattice is the packed bed,
     // voxel for voxel: every figure the same.
     for (const auto& [key, f] : j["figures"].items()) {
-        if (f["mean"][0].is_number()) EXPECT_EQ(f["difference"][1], 0.0) << key;
+        if (!f["mean"][0].is_number()) continue;
+        EXPECT_EQ(f["difference"][1], 0.0) << key;
     }
     EXPECT_EQ(at(j, "/radial/rms_difference/1"), 0.0);
 
