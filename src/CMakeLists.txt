@@ -43,7 +43,8 @@ add_library(vdbpack STATIC
   packing/Commit.cpp
   packing/Feeder.cpp
   packing/Packer.cpp
-  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp analysis/Compare.cpp analysis/CompareReport.cpp
+  analysis/Voidage.cpp analysis/CrossSection.cpp analysis/Structure.cpp analysis/Orientation.cpp analysis/GridMeasure.cpp analysis/Images.cpp analysis/Png.cpp analysis/SvgPlot.cpp analysis/Report.cpp analysis/AnalysisOutput.cpp analysis/StructureOutput.cpp analysis/Aggregate.cpp
+  analysis/Compare.cpp analysis/CompareReport.cpp
 )
 add_library(vdbpack::vdbpack ALIAS vdbpack)
 target_include_directories(vdbpack

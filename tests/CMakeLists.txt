@@ -31,7 +31,8 @@ add_executable(vdbpack_tests
   packing/RandomTest.cpp
   analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp
   analysis/CompareTest.cpp
-  cli/CliTest.cpp cli/ValidationSmokeTest.cpp cli/CompareCliTest.cpp
+  cli/CliTest.cpp cli/ValidationSmokeTest.cpp
+  cli/CompareCliTest.cpp
 )
 target_include_directories(vdbpack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(vdbpack_tests PRIVATE

@@ -5,7 +5,8 @@ add_executable(vdbpack_cli
   vdbpack/Info.cpp
   vdbpack/Params.cpp
   vdbpack/Pack.cpp
-  vdbpack/Analyze.cpp vdbpack/Aggregate.cpp vdbpack/Compare.cpp
+  vdbpack/Analyze.cpp vdbpack/Aggregate.cpp
+  vdbpack/Compare.cpp
   vdbpack/Export.cpp
 )
 set_target_properties(vdbpack_cli PROPERTIES OUTPUT_NAME vdbpack RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

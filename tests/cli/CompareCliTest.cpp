@@ -238,4 +238,5 @@ TEST_F(CompareCli, BadInputsAreNamed)
     EXPECT_EQ(e.code, 1) << e;
     EXPECT_NE(e.err.find(path("bare/bed.vdb") + ": its voxels are 0.5 mm"), std::string::npos) << e;
     EXPECT_EQ(run("compare -o " + path("bad")).code, 2);
+    EXPECT_EQ(run("compare analysis.rings=4 -o " + path("bad")).code, 2);
 }

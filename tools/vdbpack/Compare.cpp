@@ -21,12 +21,15 @@ namespace {
 struct CompareCliOptions {
     std::vector<std::string> args;  ///< beds, then analysis.key=value overrides
     std::string outDir, bedFile, height;
-    std::vector<std::string> labels;
+    std::string labels;  ///< comma-separated (one argument, so that the beds after it stay beds)
     double voxelSize = 0, endExclusion = 1.0;
     int rings = 50, slice = 5, bins = 9, threads = 0;
     bool noReport = false, quiet = false;
     CLI::Option *ringsOpt = nullptr, *sliceOpt = nullptr, *heightOpt = nullptr, *endOpt = nullptr;
 };
+
+/// An [analysis] override analysis.key=value rather than a bed.
+bool isOverride(const std::string& arg) { return arg.rfind("analysis.", 0) == 0 && arg.find('=') != std::string::npos; }
 
 int run(const CompareCliOptions& o)
 {
@@ -37,10 +40,9 @@ int run(const CompareCliOptions& o)
     std::vector<CompareInput> inputs;
     CompareOptions opt;
     for (const std::string& a : o.args) {
-        if (a.rfind("analysis.", 0) == 0 && a.find('=') != std::string::npos) opt.overrides.emplace_back("vdbpack compare", a);
+        if (isOverride(a)) opt.overrides.emplace_back("vdbpack compare", a);
         else inputs.push_back(parseCompareInput(a));
     }
-    if (inputs.empty()) throw CLI::ValidationError("compare", "give at least one bed");
     const struct {
         CLI::Option* given;
         const char* key;
@@ -58,7 +60,12 @@ int run(const CompareCliOptions& o)
     opt.voxelSize = o.voxelSize;
     opt.bedFile = o.bedFile;
     opt.orientationBins = o.bins;
-    opt.labels = o.labels;
+    for (size_t a = 0; !o.labels.empty();) {
+        const size_t b = o.labels.find(',', a);
+        opt.labels.push_back(o.labels.substr(a, b == std::string::npos ? std::string::npos : b - a));
+        if (b == std::string::npos) break;
+        a = b + 1;
+    }
 
     opt.outDir = o.outDir;
     const Comparison c = compareInputs(inputs, opt);
@@ -95,8 +102,7 @@ Runner addCompareCommand(CLI::App& app)
                     "measure every bed on this lattice, in mm (default: the first bed's); beds on another one are "
                     "voxelised again from their poses")
         ->check(CLI::PositiveNumber);
-    sub->add_option("--labels", o->labels, "names of the beds in the tables and plots, comma-separated (default A,B,C,...)")
-        ->delimiter(',');
+    sub->add_option("--labels", o->labels, "names of the beds in the tables and plots, comma-separated (default A,B,C,...)");
     o->ringsOpt = sub->add_option("--rings", o->rings, "radial rings from the wall to the axis (default: the first bed's [analysis], else 50)")
                       ->check(CLI::PositiveNumber);
     o->sliceOpt = sub->add_option("--slice", o->slice, "axial slice thickness in voxels (default: the first bed's, else 5)")
@@ -109,6 +115,11 @@ Runner addCompareCommand(CLI::App& app)
     sub->add_option("-j,--threads", o->threads, "worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--no-report", o->noReport, "write only summary.json (no compare.html)");
     sub->add_flag("-q,--quiet", o->quiet, "print nothing on success");
+    sub->callback([o] {
+        for (const std::string& a : o->args)
+            if (!isOverride(a)) return;
+        throw CLI::ValidationError("compare", "give at least one bed (the arguments are all analysis.key=value overrides)");
+    });
     return [o] { return run(*o); };
 }
 
