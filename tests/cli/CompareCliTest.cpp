@@ -156,7 +156,8 @@ TEST_F(CompareCli, TwoReplicatesDifferAsTheirOwnAnalyses)
 
 TEST_F(CompareCli, AReplicateFolderIsOneBedWithItsSpread)
 {
-    const Exit e = run("compare " + path("reps") + " " + path("reps/seed-5") + " --labels mean,seed5 -o " + path("rep"));
+    // (--labels before the beds: it takes one argument, the beds stay beds.)
+    const Exit e = run("compare --labels mean,seed5 " + path("reps") + " " + path("reps/seed-5") + " -o " + path("rep"));
     ASSERT_EQ(e.code, 0) << e;
     const json j = summary("rep"), agg = summary("reps");
     EXPECT_EQ(j["beds"][0]["kind"], "replicates");
