@@ -29,14 +29,14 @@ add_executable(vdbpack_tests
   packing/SupportTest.cpp
   packing/DescentTest.cpp
   packing/RandomTest.cpp
-  analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp
+  analysis/VoidageTest.cpp analysis/OrientationTest.cpp analysis/AnalysisOutputTest.cpp analysis/AnalyzeCliTest.cpp analysis/StructureTest.cpp analysis/ReportViewTest.cpp
   cli/CliTest.cpp cli/ValidationSmokeTest.cpp
 )
 target_include_directories(vdbpack_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(vdbpack_tests PRIVATE
   VDBPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   VDBPACK_BINARY="$<TARGET_FILE:vdbpack_cli>")
-target_link_libraries(vdbpack_tests PRIVATE vdbpack::vdbpack GTest::gtest vdbpack_warnings)
+target_link_libraries(vdbpack_tests PRIVATE vdbpack::vdbpack GTest::gtest ZLIB::ZLIB vdbpack_warnings)
 gtest_discover_tests(vdbpack_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 
 # The report rules of tools/validate.py (any Python 3.11+, no pyopenvdb needed).
@@ -60,6 +60,19 @@ if(NUMPY_PYTHON3 AND NOT _numpy_missing)
   add_test(NAME ring_nesting_py COMMAND ${NUMPY_PYTHON3} ${PROJECT_SOURCE_DIR}/tools/test_ring_nesting.py)
 else()
   message(WARNING "/usr/bin/python3 with numpy not found: the tools/ring-nesting.py tests are not run")
+endif()
+
+# The 3-D view of report.html in headless chromium with SwiftShader WebGL
+# (tools/check-report-view.py; chromium and libjs-three come from tools/setup.sh).
+find_program(CHROMIUM_PROGRAM NAMES chromium chromium-browser)
+find_program(VIEW_PYTHON3 python3)
+if(CHROMIUM_PROGRAM AND VIEW_PYTHON3)
+  add_test(NAME report_view
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analysis/test-report-view.sh $<TARGET_FILE:vdbpack_cli>
+                   ${PROJECT_SOURCE_DIR} ${VIEW_PYTHON3})
+  set_tests_properties(report_view PROPERTIES TIMEOUT 300 PROCESSORS 2)
+else()
+  message(WARNING "chromium or python3 not found: the report's 3-D view is not tested (tools/setup.sh installs chromium)")
 endif()
 
 # tools/cluster/make-array.sh end to end against a fake sbatch (bash, coreutils, awk; docs/cluster.md).

@@ -12,14 +12,16 @@ set -euo pipefail
 
 # Everything the build, the tests and the analysis report need, from Debian 12's archive.
 # libboost-iostreams-dev: Debian's OpenVDB CMake module needs it, libopenvdb-dev does not
-# pull it in. chromium: the analysis report test renders its page headless.
+# pull it in. chromium: the analysis report test renders its page headless. libjs-three:
+# three.js r111, which the report's 3-D view inlines (npm's current release is not
+# reachable offline; r111 is what Debian 12 ships).
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libassimp-dev
   libgtest-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libpng-dev
   librandom123-dev libbenchmark-dev
   libopenvdb-tools python3-openvdb python3-numpy
-  chromium
+  chromium libjs-three
 )
 
 say() { echo "setup: $*" >&2; }

@@ -69,6 +69,16 @@ VoidageResult measureGrid(const openvdb::GridBase::Ptr& base, const GridMeasureI
                           "3-D view (OpenVDB level-set ray tracing at " + formatNumber(f * g.voxelSize, 3) +
                               " mm voxels; front half of the wall removed)",
                           encodePng(renderBed(pic, *mask, 720, 540))});
+
+    // The interactive view of the report draws the pellets from their shapes at their poses.
+    if (!in.poses || in.poses->empty())
+        res.view.note = "no pellet poses (pellets.csv or a pose table): the 3-D view needs them";
+    else if (!in.kinds || in.kinds->empty())
+        res.view.note = "no pellet shapes (the bed file): the 3-D view needs them";
+    else {
+        res.view.pellets = *in.poses;
+        res.view.kinds = *in.kinds;
+    }
     res.imageSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return res;
 }

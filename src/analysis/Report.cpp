@@ -1,11 +1,13 @@
 /// @file analysis/Report.cpp
 /// @brief report.html: the bed figures in a table, the radial, axial and orientation
-/// plots as inline SVG, and the pictures as base64 PNG. No network resources, no
-/// scripts: the page renders the same offline in any browser.
+/// plots as inline SVG, the interactive 3-D view (ReportView.h: three.js and the data
+/// inlined) and the pictures as base64 PNG. No network resources: the page works offline,
+/// and everything but the 3-D view shows without scripts.
 #include "analysis/Report.h"
 
 #include "analysis/Output.h"
 #include "analysis/Png.h"
+#include "analysis/ReportView.h"
 #include "analysis/SvgPlot.h"
 
 #include <vdbpack/Version.h>
@@ -319,6 +321,7 @@ std::string analysisReportHtml(const VoidageResult& r, const std::vector<std::st
     if (r.orientation.available || r.contacts.available) o << "<h2>Pellets</h2>\n";
     if (r.orientation.available) o << orientationPlot(r.orientation);
     if (r.contacts.available) o << contactPlot(r.contacts);
+    if (!r.images.empty()) o << viewSectionHtml(r);
     pictures(o, r.images);
     if (!meshFiles.empty()) {
         o << "<h2>Surface meshes</h2>\n<p>Written by <code>vdbpack export</code> (docs/cli.md): open them in Blender, "

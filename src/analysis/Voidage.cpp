@@ -327,13 +327,16 @@ VoidageResult measure(const SolidSource& source, const BedGeometry& g, const Ana
             }
         }
         std::vector<long> degree(ids, 0);
+        c.touching.reserve(total.mPairs.size());
         for (uint64_t key : total.mPairs) {
             const size_t a = size_t(key >> 32), b = size_t(key & 0xffffffffu);
+            c.touching.emplace_back(int32_t(a), int32_t(b));
             if (a >= ids || b >= ids || !inBed[a] || !inBed[b]) continue;
             ++c.pairs;
             ++degree[a];
             ++degree[b];
         }
+        std::sort(c.touching.begin(), c.touching.end());
         long sumInterior = 0;
         for (size_t id = 1; id < ids; ++id) {
             if (!inBed[id]) continue;

@@ -428,6 +428,13 @@ size_t MeshShape::holesClosed() const { return mImpl->holesClosed; }
 double MeshShape::holePatchArea() const { return mImpl->holePatchArea; }
 size_t MeshShape::poseTriangleCount() const { return mImpl->mesh->triangles.size(); }
 bool MeshShape::resampled() const { return mImpl->resampled; }
+TriangleMesh MeshShape::poseMesh() const
+{
+    TriangleMesh m;
+    m.points = mImpl->mesh->points;
+    m.triangles = mImpl->mesh->triangles;
+    return m;
+}
 double MeshShape::resampleVolumeError() const { return mImpl->volumeError; }
 const std::string& MeshShape::resampleNote() const { return mImpl->resampleNote; }
 

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vdbpack {
@@ -93,6 +94,8 @@ struct ContactStats {
     long interiorPellets = 0;       ///< pellets more than 1 d_pv from walls, tubes, base and H
     double coordinationInterior = 0;///< mean over the interior pellets (NaN when none)
     std::vector<long> distribution; ///< distribution[n]: pellets with n neighbours
+    /// every touching pair of pellet ids (a < b), the pellets above H included, sorted
+    std::vector<std::pair<int32_t, int32_t>> touching;
 };
 
 /// How analyzePoses() turned a pose table into a labelled solid.
@@ -148,6 +151,15 @@ struct VoidageResult {
         std::vector<uint8_t> png;
     };
     std::vector<Image> images;
+
+    /// What the interactive 3-D view of report.html draws (filled with the images): the
+    /// pellets at their poses (ids as in the solid) and the shapes of their kinds.
+    struct ViewPellets {
+        std::vector<PelletRecord> pellets;
+        std::vector<PelletKindShape> kinds;
+        std::string note;           ///< why the report has no 3-D view ("" when it has one)
+    };
+    ViewPellets view;
 
     std::vector<std::string> notes; ///< what was skipped or assumed, in words
     double seconds = 0;             ///< wall time of the measurement

@@ -43,6 +43,7 @@
 #pragma once
 
 #include <vdbpack/shape/Shape.h>
+#include <vdbpack/shape/TriangleMesh.h>
 
 #include <memory>
 #include <string>
@@ -104,6 +105,9 @@ public:
     size_t poseTriangleCount() const;
     /// @return true when the poses use the resampled mesh
     bool resampled() const;
+    /// @return the mesh the poses use (the file's or the resampled one), in the body
+    ///         frame: COM at the origin, mm (the report's 3-D view draws it)
+    TriangleMesh poseMesh() const;
     /// @return (V_resampled - V_file) / V_file of the resampled mesh (0 when none was
     ///         made; also set when it was made but refused for its volume)
     double resampleVolumeError() const;
