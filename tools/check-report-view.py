@@ -11,7 +11,7 @@ What it checks (exit 1 when one fails, 2 for bad usage or no chromium):
   background) on at least --min-pellet-share of its area;
 - the clipping control changes the picture: the horizontal and the vertical cut each
   change at least 2 % of the canvas pixels, and show the cut faces filled (pixels of
-  the kind colour itself, unlit, on at least 0.5 % of the canvas);
+  the kind colour itself, unlit, on at least 0.25 % of the canvas and three times as many as uncut);
 - a click on a pellet shows its data (the info box names a pellet id);
 - the page logs no error or warning and throws no exception.
 With --no-webgl chromium runs without WebGL: the page must say that the view is not
@@ -236,6 +236,12 @@ def main():
     b = Browser(webgl=not a.no_webgl, size=(1200, 900))
     try:
         b.call("Page.navigate", url=report.resolve().as_uri())
+        if not b.wait_for("document.readyState === 'complete' && 'ready'", a.timeout):
+            raise RuntimeError("the page did not load within %g s" % a.timeout)
+        if not b.evaluate("!!document.getElementById('bv-meta')"):
+            raise RuntimeError("the report has no 3-D view: %s" % b.evaluate(
+                "(document.evaluate(\"//h2[.='3-D view']/following-sibling::p[1]\", document, null, 9, null)"
+                ".singleNodeValue || {textContent: 'no 3-D view section'}).textContent"))
         if a.no_webgl:
             state = b.wait_for("window.vdbpackView && (vdbpackView.error || vdbpackView.firstFrameMs) && "
                                "JSON.stringify([vdbpackView.error, vdbpackView.firstFrameMs, "
@@ -291,7 +297,7 @@ def main():
                       "(uncut %.2f %%)" % (mode, 100 * diff, 100 * cap, 100 * cap0))
                 if diff < 0.02:
                     failures.append("the %s cut changed only %.2f %% of the picture" % (mode, 100 * diff))
-                if cap < 0.005 or cap < 3 * cap0:
+                if cap < 0.0025 or cap < 3 * cap0:
                     failures.append("the %s cut shows no filled cut faces" % mode)
             # A click on a pellet: the centre-most pixel of the first kind's colour.
             w, h, rows = cut

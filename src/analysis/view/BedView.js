@@ -121,10 +121,36 @@
     return g;
   }
 
+  // The same triangles on shared vertices (equal position and normal): the vertex shader
+  // then runs once per vertex rather than three times per triangle, for every instance.
+  function indexed(g) {
+    var p = g.attributes.position.array, nrm = g.attributes.normal.array, key = new Map();
+    var pos = [], nor = [], idx = [];
+    for (var v = 0; v < p.length / 3; ++v) {
+      var k = [0, 1, 2, 3, 4, 5].map(function (c) {
+        return Math.round((c < 3 ? p[3 * v + c] : nrm[3 * v + c - 3]) * (c < 3 ? 1e4 : 1e3));
+      }).join(',');
+      var at = key.get(k);
+      if (at === undefined) {
+        at = pos.length / 3;
+        key.set(k, at);
+        pos.push(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
+        nor.push(nrm[3 * v], nrm[3 * v + 1], nrm[3 * v + 2]);
+      }
+      idx.push(at);
+    }
+    var out = new THREE.BufferGeometry();
+    out.setAttribute('position', new THREE.Float32BufferAttribute(pos, 3));
+    out.setAttribute('normal', new THREE.Float32BufferAttribute(nor, 3));
+    out.setIndex(idx);
+    g.dispose();
+    return out;
+  }
+
   function kindGeometry(k, segments, block) {
     if (k.shape === 'sphere') return new THREE.SphereBufferGeometry(k.diameter / 2, 2 * segments, segments);
-    if (k.shape === 'prism') return prismGeometry(k, segments);
-    if (k.shape === 'lobed') return lobedGeometry(k, segments);
+    if (k.shape === 'prism') return indexed(prismGeometry(k, segments));
+    if (k.shape === 'lobed') return indexed(lobedGeometry(k, segments));
     if (k.shape === 'mesh') return meshGeometry(k, block);
     throw new Error('unknown pellet shape "' + k.shape + '"');
   }
@@ -191,7 +217,7 @@
 
     // Renderer, camera, controls.
     document.getElementById('bv-view').style.display = '';
-    var renderer = new THREE.WebGLRenderer({ antialias: !gpu.software });
+    var renderer = new THREE.WebGLRenderer({ antialias: !gpu.software, powerPreference: 'high-performance' });
     renderer.setPixelRatio(gpu.software ? 1 : window.devicePixelRatio || 1);
     view.renderer = gpu.renderer;
     renderer.setClearColor(0xf7f7f7);
@@ -219,13 +245,21 @@
     camera.add(sun);
     scene.add(camera);
 
-    // The clipping plane: "none" puts it far away, so that no shader is recompiled.
+    // The clipping plane, set on every material while a cut is shown (a plane costs the
+    // software renderer a third of its frame rate); three.js keeps both shader variants.
     var plane = new THREE.Plane(new THREE.Vector3(0, 0, -1), 1e9);
-    var planes = [plane];
+    var planes = [], clipped = [];
+    function clipping(on) {
+      clipped.forEach(function (m) {
+        if ((m.clippingPlanes.length > 0) === on) return;
+        m.clippingPlanes = on ? [plane] : [];
+        m.needsUpdate = true;
+      });
+    }
 
     // Pellets: per kind an instanced mesh lit from the camera, and the same instances'
     // back faces unlit in their colours, which show where the plane cuts a pellet.
-    var segments = N > 2000 ? 8 : N > 500 ? 12 : 16;
+    var segments = N > 2000 ? 6 : N > 500 ? 10 : 16;
     var kinds = meta.kinds.map(function (k, kn) {
       var g = kindGeometry(k, segments, block);
       var v = geometryVolume(g);
@@ -278,11 +312,15 @@
     var base = new THREE.Mesh(new THREE.CircleBufferGeometry(R, 64), new THREE.MeshBasicMaterial({ color: 0x8fa3b8, transparent: true, opacity: 0.25, depthWrite: false, side: THREE.DoubleSide, clippingPlanes: planes }));
     scene.add(base);
 
+    scene.traverse(function (o) {
+      if (o.material && clipped.indexOf(o.material) < 0) clipped.push(o.material);
+    });
+
     // Colours and legend.
     var legend = document.getElementById('bv-legend');
     var picked = -1;
     function colourOf(i, mode, out) {
-      if (i === picked) { out[0] = 1; out[1] = 0.84; out[2] = 0; return out; }
+      if (i === picked) { out[0] = 1; out[1] = 0; out[2] = 1; return out; } // magenta: in no palette
       if (mode === 'tilt') return ramp(tilt[i] / 90, out);
       if (mode === 'height') return ramp(pos[3 * i + 2] / zView, out);
       if (mode === 'ring') return ramp(ring[i] >= 0 ? (rings[ring[i]] - vMin) / Math.max(1e-9, vMax - vMin) : NaN, out);
@@ -340,6 +378,7 @@
         cutLabel.textContent = '';
       }
       kinds.forEach(function (k) { k.back.visible = mode !== 'none'; });
+      clipping(mode !== 'none');
       requestRender();
     }
     cutSelect.addEventListener('change', updateCut);
@@ -423,6 +462,7 @@
       });
     };
     view.pick = pick;
+    view.debug = { renderer: renderer, scene: scene, camera: camera, kinds: kinds, resize: resize };
     view.triangles = kinds.reduce(function (s, k) { return s + k.triangles * k.members.length; }, 0);
 
     message.style.display = 'none';
