@@ -12,7 +12,8 @@ What it checks (exit 1 when one fails, 2 for bad usage or no chromium):
 - the clipping control changes the picture: the horizontal and the vertical cut each
   change at least 2 % of the canvas pixels, and show the cut faces filled (pixels of
   the kind colour itself, unlit, on at least 0.25 % of the canvas and three times as many as uncut);
-- a click on a pellet shows its data (the info box names a pellet id);
+- a click on a pellet shows its data (the info box names a pellet id) and marks that
+  pellet, under the pointer, in magenta;
 - the page logs no error or warning and throws no exception.
 With --no-webgl chromium runs without WebGL: the page must say that the view is not
 available, keep the static pictures, and log no error.
@@ -317,6 +318,14 @@ def main():
                 print("click at (%d, %d): %s" % (x, y, (text or "nothing")[:160]))
                 if not text or not text.startswith("pellet"):
                     failures.append("a click on a pellet shows no pellet data")
+                # the pellet under the pointer is the one marked (magenta)
+                frame_after(b, b.evaluate("vdbpackView.frames") - 1)
+                time.sleep(0.3)
+                _, _, marked = shot("view-clicked.png")
+                near = [marked[y + dy][x + dx] for dy in range(-2, 3) for dx in range(-2, 3)
+                        if 0 <= y + dy < h and 0 <= x + dx < w]
+                if not any(is_shade(p, (255, 0, 255), tol=40) for p in near):
+                    failures.append("the clicked pellet is not the one marked under the pointer (%s)" % (near[12],))
             if a.fps:
                 b.evaluate("(function(){var s=document.getElementById('bv-cut'); s.value='none';"
                            "s.dispatchEvent(new Event('change'));})()")

@@ -394,14 +394,27 @@
       var rect = renderer.domElement.getBoundingClientRect();
       pick(new THREE.Vector2((e.clientX - rect.left) / rect.width * 2 - 1, -(e.clientY - rect.top) / rect.height * 2 + 1));
     });
+    // Every hit of every instance (r111's InstancedMesh.raycast keeps only the first hit
+    // it meets of each instance, not the nearest), nearest first.
+    var probe = new THREE.Mesh(undefined, new THREE.MeshBasicMaterial({ side: THREE.DoubleSide }));
+    var local = new THREE.Matrix4();
     function pick(ndc) {
       raycaster.setFromCamera(ndc, camera);
-      var fronts = kinds.map(function (k) { k.front.material.side = THREE.DoubleSide; return k.front; });
-      var hits = raycaster.intersectObjects(fronts);
-      kinds.forEach(function (k) { k.front.material.side = THREE.FrontSide; });
+      var hits = [];
+      kinds.forEach(function (k) {
+        probe.geometry = k.front.geometry;
+        k.members.forEach(function (i, slot) {
+          var found = [];
+          k.front.getMatrixAt(slot, local);
+          probe.matrixWorld.copy(local);
+          probe.raycast(raycaster, found);
+          found.forEach(function (h) { h.pellet = i; hits.push(h); });
+        });
+      });
+      hits.sort(function (a, b) { return a.distance - b.distance; });
       var hit = hits.find(function (h) { return plane.distanceToPoint(h.point) >= 0; });
       var prev = picked;
-      picked = hit ? hit.object.userData.members[hit.instanceId] : -1;
+      picked = hit ? hit.pellet : -1;
       if (prev !== picked) recolour();
       showInfo(picked);
       return picked >= 0 ? ids[picked] : null;
