@@ -18,7 +18,9 @@ What it checks (exit 1 when one fails, 2 for bad usage or no chromium):
 With --no-webgl chromium runs without WebGL: the page must say that the view is not
 available, keep the static pictures, and log no error.
 It prints the load time (navigation start to the first frame drawn), and with --fps the
-frames per second of one turn of the bed drawn frame by frame.
+frames per second of one turn of the bed drawn frame by frame, each with the CPU time
+chromium's processes used for it (a figure that a busy machine does not inflate as it
+does the wall time).
 """
 import argparse
 import json
@@ -85,6 +87,25 @@ def is_shade(p, c, tol=26):
 
 def exact(p, c, tol=4):
     return all(abs(a - b) <= tol for a, b in zip(p, c))
+
+
+def tree_cpu(root):
+    """CPU seconds (user + system) of the live processes under @root, @root included."""
+    tick = os.sysconf("SC_CLK_TCK")
+    stats = {}
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                f = open("/proc/%s/stat" % d).read().rsplit(")", 1)[1].split()
+                stats[int(d)] = (int(f[1]), (int(f[11]) + int(f[12])) / float(tick))
+            except (OSError, IndexError, ValueError):
+                pass
+    total, todo = 0.0, [root]
+    while todo:
+        p = todo.pop()
+        total += stats.get(p, (0, 0.0))[1]
+        todo += [c for c, (ppid, _) in stats.items() if ppid == p]
+    return total
 
 
 class Browser:
@@ -236,6 +257,7 @@ def main():
     failures = []
     b = Browser(webgl=not a.no_webgl, size=(1200, 900))
     try:
+        cpu0 = tree_cpu(b.proc.pid)
         b.call("Page.navigate", url=report.resolve().as_uri())
         if not b.wait_for("document.readyState === 'complete' && 'ready'", a.timeout):
             raise RuntimeError("the page did not load within %g s" % a.timeout)
@@ -264,6 +286,7 @@ def main():
                                a.timeout)
             if not state:
                 raise RuntimeError("the view drew no frame within %g s" % a.timeout)
+            cpu_load = tree_cpu(b.proc.pid) - cpu0
             error, first, triangles, stages = json.loads(state)
             if error:
                 raise RuntimeError("the view failed: %s" % error)
@@ -271,6 +294,7 @@ def main():
                   "checked %.0f, three.js unpacked %.0f and run %.0f, data unpacked %.0f, scene built %.0f)"
                   % (first, triangles, stages["script"], stages["webgl"], stages["unpacked"], stages["three"],
                      stages["data"], stages["built"]))
+            print("load: chromium used %.1f s of CPU until then (load average %.1f)" % (cpu_load, os.getloadavg()[0]))
             rect = json.loads(b.evaluate(
                 "(function(){var s=document.getElementById('bv-stage'); s.scrollIntoView();"
                 "var r=s.getBoundingClientRect(); return JSON.stringify({x:r.left+window.scrollX+1,"
@@ -329,8 +353,11 @@ def main():
             if a.fps:
                 b.evaluate("(function(){var s=document.getElementById('bv-cut'); s.value='none';"
                            "s.dispatchEvent(new Event('change'));})()")
+                cpu1 = tree_cpu(b.proc.pid)
                 fps = b.evaluate("vdbpackView.benchmark(%d)" % a.fps, await_promise=True, timeout=600)
-                print("turn: %.1f frames per second over %d frames" % (fps, a.fps))
+                cpu_frame = (tree_cpu(b.proc.pid) - cpu1) / a.fps
+                print("turn: %.1f frames per second over %d frames; %.3f s of chromium's CPU per frame (load "
+                      "average %.1f)" % (fps, a.fps, cpu_frame, os.getloadavg()[0]))
         failures += b.problems()
     except Exception as e:
         failures.append(str(e))
