@@ -260,6 +260,35 @@
     // Pellets: per kind an instanced mesh lit from the camera, and the same instances'
     // back faces unlit in their colours, which show where the plane cuts a pellet.
     var segments = N > 2000 ? 6 : N > 500 ? 10 : 16;
+
+    // Software WebGL (SwiftShader) spends tens of microseconds on every instance of an
+    // instanced draw and about a microsecond on every triangle: there a bed of more than
+    // 500 pellets turns as discs, one point of its kind's size at each centre of mass, and
+    // is drawn in full again when it stops.
+    var disc = (function () {
+      var c = document.createElement('canvas');
+      c.width = c.height = 64;
+      var g = c.getContext('2d');
+      g.fillStyle = '#ffffff';
+      g.beginPath();
+      g.arc(32, 32, 30, 0, 2 * Math.PI);
+      g.fill();
+      return new THREE.CanvasTexture(c);
+    })();
+    function proxyPoints(k, members, size) {
+      var P = new Float32Array(3 * members.length), C = new Float32Array(P.length);
+      members.forEach(function (i, slot) { P.set([pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]], 3 * slot); });
+      var g = new THREE.BufferGeometry();
+      g.setAttribute('position', new THREE.BufferAttribute(P, 3));
+      g.setAttribute('color', new THREE.BufferAttribute(C, 3));
+      var points = new THREE.Points(g, new THREE.PointsMaterial({ size: size, map: disc, alphaTest: 0.5,
+        vertexColors: THREE.VertexColors, clippingPlanes: planes }));
+      points.visible = false;
+      points.userData.vertices = 1;
+      scene.add(points);
+      return points;
+    }
+
     var kinds = meta.kinds.map(function (k, kn) {
       var g = kindGeometry(k, segments, block);
       var v = geometryVolume(g);
@@ -270,6 +299,7 @@
       for (var i = 0; i < N; ++i) if (kindOf[i] === kn) members.push(i);
       var colours = new THREE.InstancedBufferAttribute(new Float32Array(3 * Math.max(1, members.length)), 3);
       g.setAttribute('instColor', colours);
+
       var front = new THREE.InstancedMesh(g, instanceColoured(new THREE.MeshLambertMaterial({ clippingPlanes: planes })), members.length);
       var back = new THREE.InstancedMesh(g, instanceColoured(new THREE.MeshBasicMaterial({ side: THREE.BackSide, clippingPlanes: planes })), members.length);
       var m = new THREE.Matrix4(), q = new THREE.Quaternion(), p = new THREE.Vector3(), one = new THREE.Vector3(1, 1, 1);
@@ -284,7 +314,10 @@
       front.userData.members = members;
       scene.add(front);
       scene.add(back);
-      return { meta: k, front: front, back: back, colours: colours, members: members, triangles: (g.index ? g.index.count : g.attributes.position.count) / 3 };
+      var kind = { meta: k, front: front, back: back, colours: colours, members: members, full: g, proxy: null,
+                   triangles: (g.index ? g.index.count : g.attributes.position.count) / 3 };
+      if (gpu.software && N > 500) kind.proxy = proxyPoints(k, members, 1.6 * radius[kn] / Math.tan(35 * Math.PI / 360));
+      return kind;
     });
 
     // The column, the tubes and the base as a transparent shell.
@@ -334,8 +367,13 @@
     function recolour() {
       var mode = colourSelect.value, c = [0, 0, 0];
       kinds.forEach(function (k) {
-        k.members.forEach(function (i, slot) { k.colours.setXYZ(slot, colourOf(i, mode, c)[0], c[1], c[2]); });
+        var proxy = k.proxy && k.proxy.geometry.attributes.color, nv = k.proxy && k.proxy.userData.vertices;
+        k.members.forEach(function (i, slot) {
+          k.colours.setXYZ(slot, colourOf(i, mode, c)[0], c[1], c[2]);
+          if (proxy) for (var j = 0; j < nv; ++j) proxy.setXYZ(slot * nv + j, c[0], c[1], c[2]);
+        });
         k.colours.needsUpdate = true;
+        if (proxy) proxy.needsUpdate = true;
       });
       function bar(lo, hi, title) {
         return '<b>' + title + '</b><div class="bar" style="background:' + rampCss() + '"></div>' +
@@ -402,7 +440,7 @@
       raycaster.setFromCamera(ndc, camera);
       var hits = [];
       kinds.forEach(function (k) {
-        probe.geometry = k.front.geometry;
+        probe.geometry = k.full;
         k.members.forEach(function (i, slot) {
           var found = [];
           k.front.getMatrixAt(slot, local);
@@ -455,12 +493,24 @@
       camera.updateProjectionMatrix();
       requestRender();
     }
+    function moving(on) {
+      kinds.forEach(function (k) {
+        if (!k.proxy) return;
+        k.proxy.visible = on;
+        k.front.visible = !on;
+        k.back.visible = !on && cutSelect.value !== 'none';
+      });
+      requestRender();
+    }
     controls.addEventListener('change', requestRender);
+    controls.addEventListener('start', function () { moving(true); });
+    controls.addEventListener('end', function () { moving(false); });
     window.addEventListener('resize', resize);
     document.getElementById('bv-reset').addEventListener('click', resetView);
 
-    // One turn about the axis, drawn frame by frame: frames per second.
+    // One turn about the axis, drawn frame by frame as a drag draws it: frames per second.
     view.benchmark = function (frames) {
+      moving(true);
       return new Promise(function (resolve) {
         var n = 0, start = performance.now(), offset = camera.position.clone().sub(controls.target);
         function step() {
@@ -468,14 +518,16 @@
           camera.position.copy(controls.target).add(offset);
           camera.lookAt(controls.target);
           draw();
-          if (++n < frames) requestAnimationFrame(step);
-          else resolve(frames / ((performance.now() - start) / 1000));
+          if (++n < frames) return requestAnimationFrame(step);
+          var fps = frames / ((performance.now() - start) / 1000);
+          moving(false);
+          resolve(fps);
         }
         requestAnimationFrame(step);
       });
     };
     view.pick = pick;
-    view.debug = { renderer: renderer, scene: scene, camera: camera, kinds: kinds, resize: resize };
+    view.debug = { renderer: renderer, scene: scene, camera: camera, kinds: kinds, resize: resize, moving: moving };
     view.triangles = kinds.reduce(function (s, k) { return s + k.triangles * k.members.length; }, 0);
 
     message.style.display = 'none';
