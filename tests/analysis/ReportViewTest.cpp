@@ -168,6 +168,8 @@ TEST(ReportView, InlinesThreeJsR111AndItsOrbitControls)
     EXPECT_NE(html.find("id=\"bv-three\""), std::string::npos);
     EXPECT_NE(html.find(detail::bedViewJsSource().substr(0, 200)), std::string::npos);
     EXPECT_NE(html.find("MIT licence"), std::string::npos);
+    // nothing inlined ends its script element early
+    EXPECT_EQ(detail::bedViewJsSource().find("</script"), std::string::npos);
     // the view's script is the only script that runs; the blocks are not JavaScript
     EXPECT_EQ(std::count(html.begin(), html.end(), '\0'), 0);
 }
