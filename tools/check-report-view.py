@@ -7,7 +7,7 @@ only).
 
 What it checks (exit 1 when one fails, 2 for bad usage or no chromium):
 - the view draws: its first frame within --timeout seconds, and the canvas shows pellets
-  (pixels that are a shade of the first pellet kind's colour, #1f77b4, over the
+  (pixels that are shades of the pellet kinds' colours, #1f77b4 for the first, over the
   background) on at least --min-pellet-share of its area;
 - the clipping control changes the picture: the horizontal and the vertical cut each
   change at least 2 % of the canvas pixels, and show the cut faces filled (pixels of
@@ -34,7 +34,10 @@ import tempfile
 import time
 import zlib
 
-KIND_COLOUR = (0x1F, 0x77, 0xB4)  # VIEW_KIND_COLOURS[0] of src/analysis/ReportView.cpp
+# VIEW_KIND_COLOURS of src/analysis/ReportView.cpp: the pellet colours by kind
+KIND_COLOURS = [((c >> 16) & 255, (c >> 8) & 255, c & 255) for c in
+                (0x1F77B4, 0xFF7F0E, 0x2CA02C, 0xD62728, 0x9467BD, 0x8C564B, 0xE377C2, 0x17BECF)]
+KIND_COLOUR = KIND_COLOURS[0]
 BACKGROUND = (0xF7, 0xF7, 0xF7)
 
 
@@ -222,13 +225,16 @@ def frame_after(b, frames, timeout=30):
 
 
 def counts(shot):
+    """Shares of the picture that show a shade of a kind colour, and a kind colour itself."""
     w, h, rows = shot
     pellet = cap = 0
     for row in rows:
         for p in row:
-            if is_shade(p, KIND_COLOUR):
+            if max(p) - min(p) < 24:  # the background, the grey shell: no kind colour
+                continue
+            if any(is_shade(p, c) for c in KIND_COLOURS):
                 pellet += 1
-            if exact(p, KIND_COLOUR):
+            if any(exact(p, c) for c in KIND_COLOURS):
                 cap += 1
     return pellet / float(w * h), cap / float(w * h)
 
@@ -304,7 +310,7 @@ def main():
             shot = lambda name: b.screenshot(clip, shots / name if shots else None)
             base = shot("view.png")
             pellet, cap0 = counts(base)
-            print("uncut: %.1f %% of the canvas shows pellets of the first kind" % (100 * pellet))
+            print("uncut: %.1f %% of the canvas shows pellets (shades of the kind colours)" % (100 * pellet))
             if pellet < a.min_pellet_share:
                 failures.append("the canvas shows pellets on %.1f %% of its area (at least %.1f %% expected)"
                                 % (100 * pellet, 100 * a.min_pellet_share))
