@@ -25,6 +25,7 @@ add_library(vdbpack STATIC
   io/PoseTableKinds.cpp
   io/StartPoses.cpp
   io/PackOutput.cpp
+  io/Checkpoint.cpp
   io/Replicates.cpp
   io/SurfaceExport.cpp
   io/MeshWrite.cpp

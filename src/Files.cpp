@@ -56,8 +56,14 @@ void writeAtomic(const std::string& path, const std::function<void(const std::st
         throw IoError("cannot write " + path + ": the temporary file " + tmp +
                       " was not created (" + reason(err) + ")");
     }
-    ::fsync(fd);
+    const bool synced = ::fsync(fd) == 0;
+    const int syncErr = errno;
     ::close(fd);
+    if (!synced) {
+        std::error_code ec;
+        fs::remove(tmp, ec);
+        throw IoError("cannot write " + path + ": flushing " + tmp + " to disk failed (" + reason(syncErr) + ")");
+    }
 
     std::error_code ec;
     fs::rename(tmp, path, ec);

@@ -20,8 +20,10 @@ add_executable(vdbpack_tests
   io/AnalyzePosesTest.cpp
   io/PelletsCsvTest.cpp
   io/ReplicatesTest.cpp
+  io/CheckpointTest.cpp
   io/SurfaceExportTest.cpp
   packing/PackerTest.cpp
+  packing/PackerCheckpointTest.cpp
   packing/PhysicsTest.cpp
   packing/OccupancyTest.cpp
   packing/TurnTest.cpp

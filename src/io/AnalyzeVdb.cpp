@@ -168,7 +168,9 @@ std::unique_ptr<Bed> storedBed(const std::string& path, const VdbHeaderText& hdr
         if (it == hdr.meta.end() || it->second.empty()) continue;
         try {
             const std::string dir = fs::path(path).parent_path().string();
-            return std::make_unique<Bed>(parseBed(it->second, path + " [" + key + "]", dir.empty() ? "." : dir));
+            // Bed text from a file that may come from elsewhere: it opens no mesh file
+            // outside that file's folder unless the user names the bed file (--bed).
+            return std::make_unique<Bed>(parseStoredBed(it->second, path + " [" + key + "]", dir.empty() ? "." : dir));
         } catch (const Error& e) {
             if (problem) *problem = std::string("the bed file stored in the metadata (") + key + ") cannot be read: " + e.what();
             return nullptr;
@@ -259,9 +261,10 @@ VoidageResult analyzeBed(const std::string& path, const AnalysisParams& params, 
 
     // The bed file (--bed, else the one stored in the metadata): the pellet shapes.
     std::string problem;
-    std::unique_ptr<Bed> bed;
-    if (!opt.bedFile.empty()) bed = std::make_unique<Bed>(loadBedFile(opt.bedFile));
-    else bed = storedBed(path, hdr, &problem);
+    std::unique_ptr<Bed> loaded;
+    if (!opt.bed && !opt.bedFile.empty()) loaded = std::make_unique<Bed>(loadBedFile(opt.bedFile));
+    else if (!opt.bed) loaded = storedBed(path, hdr, &problem);
+    const Bed* bed = opt.bed ? opt.bed : loaded.get();
     if (!problem.empty()) notes.push_back(problem);
     std::vector<PelletKindShape> kinds;
     if (bed)

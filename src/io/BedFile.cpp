@@ -92,6 +92,30 @@ std::string resolvePath(const std::string& file, const std::string& baseDir)
     return (ec ? p : abs).lexically_normal().string();
 }
 
+/// Where the files a bed names (meshes) are looked for, and where they may lie: anywhere
+/// for a bed file the user gave, only inside its folder for bed text that came stored in
+/// a file from elsewhere (parseStoredBed()).
+struct FileRule {
+    std::string baseDir;
+    bool confined = false;
+};
+
+/// @return true when @a file, symbolic links followed, lies inside the folder @a dir
+bool insideFolder(const std::string& file, const std::string& dir)
+{
+    std::error_code ec;
+    const fs::path f = fs::weakly_canonical(fs::path(file), ec);
+    if (ec) return false;
+    const fs::path d = fs::weakly_canonical(fs::path(dir.empty() ? "." : dir), ec);
+    if (ec) return false;
+    auto fi = f.begin();
+    for (auto di = d.begin(); di != d.end(); ++di, ++fi) {
+        if (di->empty()) continue; // a trailing separator
+        if (fi == f.end() || *fi != *di) return false;
+    }
+    return fi != f.end();
+}
+
 // One [grid] / [feed] / [packing] / [analysis] section.
 void readOptions(const toml::table& root, const std::string& section, BedDraft& d, Diagnostics& diag)
 {
@@ -197,7 +221,7 @@ bool readTubes(const toml::node& node, BedDraft& d, Diagnostics& diag, const cha
 // The keys of one container type or pellet shape into @a spec. @return true when all valid.
 bool readGeometryKeys(const toml::table& tbl, const GeometryType& type, const std::vector<GeometryType>& family,
                       const std::string& noun, const std::vector<std::string>& commonKeys,
-                      const std::string& ctx, const std::string& baseDir, GeometrySpec& spec,
+                      const std::string& ctx, const FileRule& files, GeometrySpec& spec,
                       std::map<std::string, int>& lines, BedDraft* tubesOf, Diagnostics& diag)
 {
     bool ok = true;
@@ -228,8 +252,15 @@ bool readGeometryKeys(const toml::table& tbl, const GeometryType& type, const st
             ok = false;
             continue;
         }
-        if (gk->type == ValueType::Path) spec.file = resolvePath(val.text, baseDir);
-        else spec.numbers[key] = gk->type == ValueType::Integer ? double(val.integer) : val.number;
+        if (gk->type == ValueType::Path) {
+            spec.file = resolvePath(val.text, files.baseDir);
+            if (files.confined && !insideFolder(spec.file, files.baseDir)) {
+                diag.add(line, keyMessage(ctx, key, nodeText(v), "names a file outside " + files.baseDir +
+                    ", the folder of the file this bed text came in; it is not opened (give the bed file yourself to use it)",
+                    gk->help));
+                ok = false;
+            }
+        } else spec.numbers[key] = gk->type == ValueType::Integer ? double(val.integer) : val.number;
     }
     for (const GeometryKey& gk : type.keys) {
         if (lines.count(gk.key)) continue;
@@ -270,7 +301,7 @@ const GeometryType* readTypeKey(const toml::table& tbl, const GeometryKey& key,
     return type;
 }
 
-void readContainer(const toml::table& root, const std::string& baseDir, BedDraft& d, Diagnostics& diag)
+void readContainer(const toml::table& root, const FileRule& files, BedDraft& d, Diagnostics& diag)
 {
     const toml::node* node = root.get("container");
     if (!node) {
@@ -288,10 +319,10 @@ void readContainer(const toml::table& root, const std::string& baseDir, BedDraft
     if (!type) return;
     d.container.type = type->name;
     d.containerValid = readGeometryKeys(*tbl, *type, containerTypes(), "container type", {"type"}, "[container]",
-                                        baseDir, d.container, d.containerLines, &d, diag);
+                                        files, d.container, d.containerLines, &d, diag);
 }
 
-void readPellets(const toml::table& root, const std::string& baseDir, BedDraft& d, Diagnostics& diag)
+void readPellets(const toml::table& root, const FileRule& files, BedDraft& d, Diagnostics& diag)
 {
     const toml::node* node = root.get("pellets");
     const GeometryKey& shapeKey = *findKey(pelletCommonKeys(), "shape");
@@ -341,7 +372,7 @@ void readPellets(const toml::table& root, const std::string& baseDir, BedDraft& 
         if (const GeometryType* type = readTypeKey(tbl, shapeKey, shapeTypes(), ctx, diag)) {
             p.spec.type = type->name;
             if (tbl.get("shape")) p.lines["shape"] = lineOf(*tbl.get("shape"));
-            p.valid = readGeometryKeys(tbl, *type, shapeTypes(), "shape", common, ctx, baseDir, p.spec, p.lines,
+            p.valid = readGeometryKeys(tbl, *type, shapeTypes(), "shape", common, ctx, files, p.spec, p.lines,
                                        nullptr, diag);
         } else {
             // Still report unknown keys of an entry whose shape is wrong.
@@ -399,7 +430,9 @@ const GeometrySpec& Bed::pelletSpec(size_t n) const
     return n < pelletSpecs.size() ? pelletSpecs[n] : none;
 }
 
-Bed parseBed(const std::string& text, const std::string& sourceName, const std::string& baseDir)
+namespace {
+
+Bed parseBedText(const std::string& text, const std::string& sourceName, const FileRule& files)
 {
     const std::string source = sourceName.empty() ? "<bed>" : sourceName;
     toml::table root;
@@ -425,12 +458,24 @@ Bed parseBed(const std::string& text, const std::string& sourceName, const std::
     for (const std::string& s : SCALAR_SECTIONS) readOptions(root, s, d, diag);
     d.voxelSizeValid = d.optionLines.count("grid.voxel_size") > 0;
     d.feedCountGiven = d.optionLines.count("feed.count") > 0;
-    readContainer(root, baseDir, d, diag);
-    readPellets(root, baseDir, d, diag);
+    readContainer(root, files, d, diag);
+    readPellets(root, files, d, diag);
 
     buildBed(d, diag);
     diag.throwIfAny();
     return d.bed;
+}
+
+} // namespace
+
+Bed parseBed(const std::string& text, const std::string& sourceName, const std::string& baseDir)
+{
+    return parseBedText(text, sourceName, FileRule{baseDir, false});
+}
+
+Bed parseStoredBed(const std::string& text, const std::string& sourceName, const std::string& folder)
+{
+    return parseBedText(text, sourceName, FileRule{folder, true});
 }
 
 Bed loadBedFile(const std::string& path)

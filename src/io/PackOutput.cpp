@@ -117,6 +117,14 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
         meshes.push_back(m);
     }
     if (!meshes.empty()) j["mesh_pellets"] = meshes;
+    j["checkpoint_every_s"] = info.checkpointEverySeconds;
+    j["checkpoints_written"] = info.checkpointsWritten;
+    if (info.resumes > 0) {
+        j["resumes"] = info.resumes;
+        j["resumed_from_step"] = info.resumedFromStep;
+        j["wall_seconds_all_segments"] = info.wallSecondsAllSegments;
+        j["resume_command_line"] = info.resumeCommandLine;
+    }
     if (!info.startPoses.empty()) {
         j["start_poses"] = info.startPoses;
         j["start_pellets_nudged"] = res.startNudged;
@@ -149,33 +157,67 @@ void writePackOutput(const std::string& outDir, const Bed& bed, const PackResult
 {
     checkOutputDirectory(outDir);
     const fs::path dir(outDir);
+    // The files are written into a staging folder beside them and moved into place only
+    // when every one is written: a write that fails (a full disk) leaves the folder's
+    // earlier outputs as they were, all of them, not a new pellets.csv beside an old bed.vdb.
+    const fs::path stage = dir / (".pack-output.tmp-" + std::to_string(long(::getpid())));
+    std::error_code ec;
+    fs::remove_all(stage, ec);
+    if (!fs::create_directory(stage, ec) || ec)
+        throw IoError("cannot write the bed into " + outDir + ": cannot create the staging folder " + stage.string() + " (" +
+                      ec.message() + ")");
+    std::vector<std::string> names;
+    try {
+        // Poses first: they are the bed; the grids are derived from them.
+        writePelletsCsv((stage / "pellets.csv").string(), res.pellets);
+        names.push_back("pellets.csv");
 
-    // Poses first: they are the bed; the grids are derived from them.
-    writePelletsCsv((dir / "pellets.csv").string(), res.pellets);
+        BedVdb vdb;
+        vdb.voxelSize = bed.voxelSize;
+        std::vector<const VoxelSet*> solids;
+        for (const VoxelSet& s : res.solids) solids.push_back(&s);
+        vdb.pelletId = buildPelletIdGrid(solids, bed.voxelSize);
+        vdb.container = buildObstacleGrid(*bed.container, bed.voxelSize);
+        vdb.density = buildDensityGrid(*vdb.pelletId);
+        vdb.metadata = bedVdbMetadata(bed);
+        vdb.metadata[vdbkeys::SEED] = std::to_string(bed.packing.seed);
+        vdb.metadata[vdbkeys::MODE] = toString(bed.packing.mode);
+        vdb.metadata[vdbkeys::PELLET_COUNT] = std::to_string(res.pellets.size());
+        vdb.metadata[vdbkeys::STOPPED] = toString(res.stopped);
+        writeBedVdb((stage / "bed.vdb").string(), vdb);
+        names.push_back("bed.vdb");
 
-    BedVdb vdb;
-    vdb.voxelSize = bed.voxelSize;
-    std::vector<const VoxelSet*> solids;
-    for (const VoxelSet& s : res.solids) solids.push_back(&s);
-    vdb.pelletId = buildPelletIdGrid(solids, bed.voxelSize);
-    vdb.container = buildObstacleGrid(*bed.container, bed.voxelSize);
-    vdb.density = buildDensityGrid(*vdb.pelletId);
-    vdb.metadata = bedVdbMetadata(bed);
-    vdb.metadata[vdbkeys::SEED] = std::to_string(bed.packing.seed);
-    vdb.metadata[vdbkeys::MODE] = toString(bed.packing.mode);
-    vdb.metadata[vdbkeys::PELLET_COUNT] = std::to_string(res.pellets.size());
-    vdb.metadata[vdbkeys::STOPPED] = toString(res.stopped);
-    writeBedVdb((dir / "bed.vdb").string(), vdb);
+        nlohmann::json run = runRecord(bed, res, info);
+        nlohmann::json status = nlohmann::json::array();
+        for (PelletStatus s : res.status) status.push_back(statusName(s));
+        run["pellet_status"] = status;
+        writeFileAtomic((stage / "run.json").string(), run.dump(2) + "\n");
+        names.push_back("run.json");
 
-    nlohmann::json run = runRecord(bed, res, info);
-    nlohmann::json status = nlohmann::json::array();
-    for (PelletStatus s : res.status) status.push_back(statusName(s));
-    run["pellet_status"] = status;
-    writeFileAtomic((dir / "run.json").string(), run.dump(2) + "\n");
-
-    // The bed file as given, and the effective one (overrides applied), to re-run it.
-    if (!bed.sourceText.empty()) writeFileAtomic((dir / "bed.toml").string(), bed.sourceText);
-    writeFileAtomic((dir / "effective-bed.toml").string(), effectiveBedToml(bed));
+        // The bed file as given, and the effective one (overrides applied), to re-run it.
+        if (!bed.sourceText.empty()) {
+            writeFileAtomic((stage / "bed.toml").string(), bed.sourceText);
+            names.push_back("bed.toml");
+        }
+        writeFileAtomic((stage / "effective-bed.toml").string(), effectiveBedToml(bed));
+        names.push_back("effective-bed.toml");
+    } catch (const Error& e) {
+        fs::remove_all(stage, ec);
+        throw IoError("cannot write the bed into " + outDir + ": " + e.what() + "; the folder's earlier files are as they were");
+    } catch (...) {
+        fs::remove_all(stage, ec);
+        throw;
+    }
+    // Into place, each by a rename (atomic within the file system).
+    for (const std::string& name : names) {
+        fs::rename(stage / name, dir / name, ec);
+        if (ec) {
+            const std::string why = ec.message();
+            fs::remove_all(stage, ec);
+            throw IoError("cannot write " + (dir / name).string() + ": moving it into place failed (" + why + ")");
+        }
+    }
+    fs::remove(stage, ec);
 }
 
 } // namespace vdbpack

@@ -129,6 +129,47 @@ bool Feeder::topUp(int64_t step, const std::vector<PelletState>& pellets)
     return true;
 }
 
+void Feeder::saveState(StateWriter& out) const
+{
+    out.put<uint8_t>(mFeeding);
+    out.put<int64_t>(mFeedFrom);
+    out.put<int64_t>(mFedAtResume);
+    out.put<uint8_t>(mPending);
+    out.put<double>(mPendingRotation.w());
+    out.put<double>(mPendingRotation.x());
+    out.put<double>(mPendingRotation.y());
+    out.put<double>(mPendingRotation.z());
+    out.put<int32_t>(mPendingKind);
+    out.put<int64_t>(mPendingSince);
+    out.put<uint8_t>(mBlocked);
+    out.put<int32_t>(mTopUps);
+    out.put<double>(mFillLevel);
+}
+
+void Feeder::loadState(StateReader& in)
+{
+    mFeeding = in.get<uint8_t>() != 0;
+    mFeedFrom = in.get<int64_t>();
+    mFedAtResume = long(in.get<int64_t>());
+    mPending = in.get<uint8_t>() != 0;
+    const double w = in.get<double>(), x = in.get<double>(), y = in.get<double>(), z = in.get<double>();
+    mPendingRotation = Quatd(w, x, y, z);
+    mPendingKind = in.get<int32_t>();
+    mPendingSince = in.get<int64_t>();
+    mBlocked = in.get<uint8_t>() != 0;
+    mTopUps = in.get<int32_t>();
+    mFillLevel = in.get<double>();
+    if (mPendingKind < 0 || size_t(mPendingKind) >= mBed.population.kinds.size())
+        throw PackError("the checkpoint's pellet waiting to enter is of kind " + std::to_string(mPendingKind) +
+                        ", which the bed does not have");
+    if (mPending) {
+        // The same voxels feed() made for it: the kind's shape at the rotation drawn.
+        const Shape& shape = *mBed.population.kinds[size_t(mPendingKind)].shape;
+        voxelizeInto(mPendingSolid, shape, anchorPose(mPendingRotation, mH), mH);
+        mPendingReach = sphereReach(shape, mH);
+    }
+}
+
 /// A cell no pellet covers counts at the base. One pellet standing on others does not stop
 /// the feed; the median is the level that half the cross-section has reached.
 double Feeder::measureFillLevel(const std::vector<PelletState>& pellets) const

@@ -6,6 +6,7 @@
 
 #include "packing/EngineState.h"
 #include "packing/Occupancy.h"
+#include "packing/StateBytes.h"
 
 #include <vdbpack/packing/PackInput.h>
 
@@ -61,6 +62,13 @@ public:
     /// @return the bed surface now (mm): the median over the free cross-section, in cells
     ///         of about d/4, of the top of the pellets that have landed
     double measureFillLevel(const std::vector<PelletState>& pellets) const;
+
+    /// Append what the feeder carries from one step to the next (a checkpoint's part).
+    void saveState(StateWriter& out) const;
+    /// Read back what saveState() wrote, for the bed it was written for; the pellet
+    /// waiting to enter is voxelised again from its kind and rotation.
+    /// @throws PackError when the state names a kind the bed does not have
+    void loadState(StateReader& in);
 
 private:
     const PackInput& mBed;

@@ -8,6 +8,7 @@
 #include "packing/Feeder.h"
 #include "packing/Occupancy.h"
 #include "packing/Probe.h"
+#include "packing/StateBytes.h"
 #include "packing/Turn.h"
 
 #include <vdbpack/Error.h>
@@ -85,6 +86,12 @@ private:
     void saveBlockers();
     void restoreBlockers();
     void placeStartPellets();
+    /// @return the whole state at the start of step @a step (PackObserver::checkpoint())
+    std::string saveState(int64_t step) const;
+    /// Put the engine in the state saveState() returned. @return its step
+    /// @throws PackError when the state is damaged or was saved for another domain,
+    ///         voxel size or set of pellet kinds
+    int64_t loadState(const std::string& bytes);
     /// The pellets that take turns this step (mMobile): every unlocked one, but with
     /// packing.sleep not those at rest that no moving pellet comes near.
     void collectMobile();
@@ -355,6 +362,146 @@ void Engine::placeStartPellets()
     mPellets = std::move(placed);
 }
 
+namespace {
+
+/// Format of the engine state (saveState()); raise it when the state changes.
+constexpr uint32_t ENGINE_STATE_FORMAT = 1;
+constexpr uint32_t ENGINE_STATE_MAGIC = 0x53504456; // "VDPS"
+
+void putQuat(detail::StateWriter& out, const Quatd& q)
+{
+    out.put<double>(q.w());
+    out.put<double>(q.x());
+    out.put<double>(q.y());
+    out.put<double>(q.z());
+}
+
+Quatd getQuat(detail::StateReader& in)
+{
+    const double w = in.get<double>(), x = in.get<double>(), y = in.get<double>(), z = in.get<double>();
+    return Quatd(w, x, y, z);
+}
+
+} // namespace
+
+std::string Engine::saveState(int64_t step) const
+{
+    detail::StateWriter out;
+    // What the state was saved for: loadState() refuses another domain, lattice or population.
+    out.put<uint32_t>(ENGINE_STATE_MAGIC);
+    out.put<uint32_t>(ENGINE_STATE_FORMAT);
+    out.put<double>(mH);
+    for (int32_t v : {mOcc.i0(), mOcc.j0(), mOcc.ni(), mOcc.nj(), mOcc.k0(), mOcc.k1()}) out.put<int32_t>(v);
+    out.put<uint64_t>(mBed.population.kinds.size());
+    // The run's counters and heights.
+    out.put<int64_t>(step);
+    out.put<double>(mBedTop);
+    out.put<int32_t>(mSurfaceK);
+    out.put<int32_t>(mOcc.readyTop());
+    out.put<int64_t>(mReplays);
+    out.put<int64_t>(mCounts.turns);
+    out.put<int64_t>(mCounts.rotationsTried);
+    out.put<int64_t>(mCounts.rotationsDone);
+    out.put<int64_t>(mCounts.conflicts);
+    out.put<int64_t>(mResult.startNudged);
+    out.put<int64_t>(mResult.startLifted);
+    out.put<double>(mResult.startLiftMaxMm);
+    mFeeder.saveState(out);
+    // Every pellet: pose, status, settling window, the blockers its turns remember; the
+    // voxel count of its solid, to check the solid made again from the pose.
+    out.put<uint64_t>(mPellets.size());
+    for (size_t n = 0; n < mPellets.size(); ++n) {
+        const PelletState& st = mPellets[n];
+        const Proposal& p = mProposals[n];
+        out.put<int32_t>(st.id);
+        out.put<int32_t>(st.kind);
+        out.put<Ijk>(st.anchor);
+        putQuat(out, st.rotation);
+        out.put<int32_t>(int32_t(st.status));
+        out.put<int32_t>(st.refK);
+        out.put<int32_t>(st.still);
+        out.put<uint64_t>(st.solid.voxelCount());
+        out.put<int32_t>(p.blockerCount);
+        out.put<int32_t>(p.blockerNext);
+        for (const Ijk& b : p.blockers) out.put<Ijk>(b);
+    }
+    out.put<uint32_t>(ENGINE_STATE_MAGIC);
+    return std::move(out.bytes());
+}
+
+int64_t Engine::loadState(const std::string& bytes)
+{
+    detail::StateReader in(bytes);
+    if (in.get<uint32_t>() != ENGINE_STATE_MAGIC) throw PackError("the checkpoint holds no engine state");
+    const uint32_t format = in.get<uint32_t>();
+    if (format != ENGINE_STATE_FORMAT)
+        throw PackError("the checkpoint's engine state has format " + std::to_string(format) + ", this engine reads format " +
+                        std::to_string(ENGINE_STATE_FORMAT));
+    const double h = in.get<double>();
+    if (h != mH) throw PackError("the checkpoint was taken at voxel size " + formatNumber(h) + " mm, this bed has " + formatNumber(mH) + " mm");
+    for (int32_t v : {mOcc.i0(), mOcc.j0(), mOcc.ni(), mOcc.nj(), mOcc.k0(), mOcc.k1()})
+        if (in.get<int32_t>() != v) throw PackError("the checkpoint was taken in another container (its voxel domain differs)");
+    if (in.get<uint64_t>() != mBed.population.kinds.size()) throw PackError("the checkpoint was taken with another number of pellet kinds");
+
+    const int64_t step = in.get<int64_t>();
+    mBedTop = in.get<double>();
+    mSurfaceK = in.get<int32_t>();
+    const int32_t readyTop = in.get<int32_t>();
+    mReplays = in.get<int64_t>();
+    mCounts.turns = in.get<int64_t>();
+    mCounts.rotationsTried = in.get<int64_t>();
+    mCounts.rotationsDone = in.get<int64_t>();
+    mCounts.conflicts = in.get<int64_t>();
+    mResult.startNudged = long(in.get<int64_t>());
+    mResult.startLifted = long(in.get<int64_t>());
+    mResult.startLiftMaxMm = in.get<double>();
+    mFeeder.loadState(in);
+    // The container up to the same ready top: every raise is at least mRaise, so asking
+    // for it from the first one lands on it exactly.
+    ensureReady(readyTop);
+    if (mOcc.readyTop() != readyTop) throw PackError("the checkpoint's ready top " + std::to_string(readyTop) + " cannot be rebuilt");
+
+    const uint64_t count = in.get<uint64_t>();
+    if (count > bytes.size()) throw PackError("the checkpoint's pellet count " + std::to_string(count) + " is damaged");
+    mPellets.clear();
+    mProposals.clear();
+    for (uint64_t n = 0; n < count; ++n) {
+        PelletState st;
+        st.id = in.get<int32_t>();
+        st.kind = in.get<int32_t>();
+        st.anchor = in.get<Ijk>();
+        st.rotation = getQuat(in);
+        const int32_t status = in.get<int32_t>();
+        st.refK = in.get<int32_t>();
+        st.still = in.get<int32_t>();
+        const uint64_t voxels = in.get<uint64_t>();
+        const std::string which = "the checkpoint's pellet " + std::to_string(n + 1);
+        if (st.id != int(n) + 1) throw PackError(which + " has id " + std::to_string(st.id));
+        if (st.kind < 0 || size_t(st.kind) >= mBed.population.kinds.size())
+            throw PackError(which + " is of kind " + std::to_string(st.kind) + ", which the bed does not have");
+        if (status < int32_t(PelletStatus::Falling) || status > int32_t(PelletStatus::Locked))
+            throw PackError(which + " has an unknown status " + std::to_string(status));
+        st.status = PelletStatus(status);
+        st.shape = mBed.population.kinds[size_t(st.kind)].shape.get();
+        // The solid as the engine made it: the shape voxelised at the pellet's rotation.
+        st.solid = voxelize(*st.shape, detail::anchorPose(st.rotation, mH), mH);
+        if (st.solid.voxelCount() != voxels)
+            throw PackError(which + " voxelises to " + std::to_string(st.solid.voxelCount()) + " voxels, not the " +
+                            std::to_string(voxels) + " it held: the pellet shapes differ from the checkpoint's");
+        st.reach = detail::sphereReach(*st.shape, mH);
+        Proposal& p = mProposals.emplace_back();
+        p.blockerCount = in.get<int32_t>();
+        p.blockerNext = in.get<int32_t>();
+        for (Ijk& b : p.blockers) b = in.get<Ijk>();
+        if (p.blockerCount < 0 || p.blockerCount > int(p.blockers.size()) || p.blockerNext < 0 || p.blockerNext >= int(p.blockers.size()))
+            throw PackError(which + " has a damaged blocker list");
+        detail::writeSet(mOcc, st.solid, st.anchor, true);
+        mPellets.push_back(std::move(st));
+    }
+    if (in.get<uint32_t>() != ENGINE_STATE_MAGIC || !in.atEnd()) throw PackError("the checkpoint's engine state is damaged (its end mark is missing)");
+    return step;
+}
+
 bool Engine::allSettled() const
 {
     for (const PelletState& st : mPellets)
@@ -402,15 +549,26 @@ PackResult Engine::run()
     const auto start = std::chrono::steady_clock::now();
     const int threads = mOpt.threads > 0 ? mOpt.threads : tbb::info::default_concurrency();
     tbb::task_arena arena(threads);
-    placeStartPellets();
+    int64_t step = 0;
+    if (mOpt.resumeState) {
+        step = loadState(*mOpt.resumeState);
+        mResult.resumedFromStep = step;
+    } else {
+        placeStartPellets();
+    }
+    const int64_t firstStep = step;
     const detail::Feeder::PlaceFn placeFn = [this](int kind, const Quatd& q, const VoxelSet& s, const Ijk& at) {
         return place(kind, q, s, at);
     };
 
-    int64_t step = 0;
     StopReason stopped = StopReason::Complete;
     for (;; ++step) {
-        if (mOpt.observer && mOpt.observer->interrupted()) {
+        PackObserver* obs = mOpt.observer;
+        const bool stopping = obs && obs->interrupted();
+        // A checkpoint holds the state between two steps: this step's turns are played
+        // from it, whether by this run or by one resumed from it.
+        if (obs && (stopping || step > firstStep) && obs->checkpointDue(step, stopping)) obs->checkpoint(step, saveState(step));
+        if (stopping) {
             stopped = StopReason::Interrupted;
             break;
         }

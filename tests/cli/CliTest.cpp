@@ -6,8 +6,10 @@
 ///
 /// Packing runs use the demo bed with few pellets (feed.count=8), so that each test takes
 /// well under a second; the SIGINT test packs a slower bed for about two seconds.
+#include <vdbpack/Error.h>
 #include <vdbpack/Version.h>
 #include <vdbpack/io/BedFile.h>
+#include <vdbpack/io/Checkpoint.h>
 #include <vdbpack/io/VdbFile.h>
 
 #include <gtest/gtest.h>
@@ -537,7 +539,11 @@ TEST_F(CliTest, SigintStopsCleanlyAndWritesTheBedSoFar)
     EXPECT_EQ(e.signal, 0) << e;
     EXPECT_EQ(e.code, 130) << e;
     EXPECT_NE(e.err.find("interrupted"), std::string::npos) << e;
-    EXPECT_EQ(listFolder(out), BED_OUTPUTS);
+    EXPECT_NE(e.err.find("vdbpack pack --resume " + out.string()), std::string::npos) << e;
+    std::vector<std::string> withCheckpoint = BED_OUTPUTS;
+    withCheckpoint.push_back("checkpoint.vdbpack");
+    std::sort(withCheckpoint.begin(), withCheckpoint.end());
+    EXPECT_EQ(listFolder(out), withCheckpoint);
 
     const json r = readJson(out / "run.json");
     EXPECT_EQ(r.value("stopped", ""), "interrupted");
@@ -548,6 +554,119 @@ TEST_F(CliTest, SigintStopsCleanlyAndWritesTheBedSoFar)
     EXPECT_EQ(info.code, 0) << info;
     EXPECT_NE(info.out.find("pellet_id  int32"), std::string::npos) << info;
     EXPECT_NE(info.out.find("stopped                      interrupted"), std::string::npos) << info;
+}
+
+// ---------------------------------------------------------------------------------------
+// Checkpoints and resume
+
+/// @return the bytes of a .vdb after its header's UUID (8 + 4 + 8 + 1 + 36 bytes), which
+///         OpenVDB makes new at every write: the metadata and the grids
+std::string vdbAfterUuid(const fs::path& path) { return readText(path).substr(57); }
+
+/// Waits until @a dir holds a checkpoint of a step later than @a after. @return its step, or -1
+int64_t waitForCheckpoint(const fs::path& dir, int64_t after, pid_t pid)
+{
+    const auto giveUp = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+    while (std::chrono::steady_clock::now() < giveUp) {
+        if (fs::exists(vdbpack::checkpointPath(dir.string()))) {
+            try {
+                const int64_t step = vdbpack::readCheckpoint(dir.string()).step;
+                if (step > after) return step;
+            } catch (const vdbpack::Error&) {
+                // Renamed into place whole: a read can only fail when it is not there yet.
+            }
+        }
+        int status = 0;
+        if (::waitpid(pid, &status, WNOHANG) == pid) return -1; // ended before it
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return -1;
+}
+
+TEST_F(CliTest, KilledRunsResumeToTheBedOfTheRunThatWasNotKilled)
+{
+    // The twin that was never stopped, then the same run killed (SIGKILL) twice just
+    // after a checkpoint, resumed each time on another thread count, and stopped once by
+    // SIGTERM, which writes a checkpoint of its own: the same bed, byte for byte.
+    const std::vector<std::string> bed = {"--seed", "3", "feed.count=12"};
+    ASSERT_EQ(packDemo(mDir / "twin", bed).code, 0);
+    const fs::path out = mDir / "killed";
+    std::vector<std::string> args = {"pack", "-q", bedPath("demo.toml"), "-o", out.string(), "feed.count=8", "--no-analysis",
+                                     "--threads", "1", "--checkpoint-steps", "200"};
+    args.insert(args.end(), bed.begin(), bed.end());
+    const fs::path o = mDir / "stdout.txt", e = mDir / "stderr.txt";
+    const std::vector<std::string> resume = {"pack", "-q", "--resume", out.string(), "--checkpoint-steps", "200"};
+    int64_t step = 0;
+    for (int kill = 0; kill < 2; ++kill) {
+        std::vector<std::string> a = kill == 0 ? args : resume;
+        if (kill > 0) a.insert(a.end(), {"--threads", "2"});
+        const pid_t pid = spawn(a, o, e);
+        step = waitForCheckpoint(out, step, pid);
+        ASSERT_GT(step, 0) << "no checkpoint written before the run ended: " << waitFor(pid, o, e);
+        ::kill(pid, SIGKILL);
+        ::waitpid(pid, nullptr, 0);
+    }
+    // SIGTERM: a checkpoint at the step it stops at, then exit 130.
+    const pid_t pid = spawn(resume, o, e);
+    ASSERT_GT(waitForCheckpoint(out, step, pid), step);
+    ::kill(pid, SIGTERM);
+    const Exit term = waitFor(pid, o, e);
+    ASSERT_EQ(term.code, 130) << term;
+    EXPECT_NE(term.err.find("checkpoint at step"), std::string::npos) << term;
+    const vdbpack::Checkpoint cp = vdbpack::readCheckpoint(out.string());
+    EXPECT_EQ(cp.resumes, 2);
+    EXPECT_EQ(readJson(out / "run.json").value("steps", -1L), cp.step);
+
+    const Exit last = run(resume);
+    ASSERT_EQ(last.code, 0) << last;
+    EXPECT_FALSE(fs::exists(out / "checkpoint.vdbpack")) << "a finished run keeps no checkpoint";
+    EXPECT_EQ(readText(out / "pellets.csv"), readText(mDir / "twin" / "pellets.csv"));
+    EXPECT_EQ(vdbAfterUuid(out / "bed.vdb"), vdbAfterUuid(mDir / "twin" / "bed.vdb"));
+    const json twin = readJson(mDir / "twin" / "run.json"), resumed = readJson(out / "run.json");
+    for (const char* key : {"steps", "turns", "rotations_tried", "commit_conflicts", "pellet_status", "overrides", "seed"})
+        EXPECT_EQ(twin[key], resumed[key]) << key;
+    EXPECT_EQ(resumed.value("resumes", 0), 3);
+    EXPECT_EQ(resumed.value("command_line", ""), cp.run.commandLine) << "the record names the command that started the run";
+    EXPECT_GT(resumed.value("wall_seconds_all_segments", 0.0), resumed.value("wall_seconds", 0.0));
+    EXPECT_TRUE(temporaryFiles(out).empty());
+}
+
+TEST_F(CliTest, ResumeRefusesACheckpointOfAnotherRunSayingWhatDiffers)
+{
+    // A checkpoint left by SIGTERM, then resumes that change the seed, name another bed
+    // file, or find the bed file edited: each refused, the checkpoint kept.
+    const fs::path bedCopy = mDir / "demo.toml";
+    fs::copy_file(bedPath("demo.toml"), bedCopy);
+    const fs::path out = mDir / "out";
+    const fs::path o = mDir / "stdout.txt", e = mDir / "stderr.txt";
+    const pid_t pid = spawn({"pack", "-q", bedCopy.string(), "-o", out.string(), "--no-analysis", "--seed", "5",
+                             "feed.count=12", "--checkpoint-steps", "200"},
+                            o, e);
+    ASSERT_GT(waitForCheckpoint(out, 0, pid), 0);
+    ::kill(pid, SIGTERM);
+    ASSERT_EQ(waitFor(pid, o, e).code, 130);
+    const std::string checkpoint = readText(out / "checkpoint.vdbpack");
+    auto refused = [&](std::vector<std::string> args, const std::string& says) {
+        const Exit r = run(args);
+        EXPECT_EQ(r.code, 1) << r;
+        EXPECT_NE(r.err.find(says), std::string::npos) << r;
+        EXPECT_NE(r.err.find((out / "checkpoint.vdbpack").string()), std::string::npos) << "the file is not named: " << r;
+        EXPECT_EQ(readText(out / "checkpoint.vdbpack"), checkpoint) << "a refused resume changed the checkpoint";
+    };
+    refused({"pack", "--resume", out.string(), "--seed", "6", "feed.count=12"}, "the overrides differ");
+    refused({"pack", "--resume", out.string(), "--seed", "5"}, "the checkpoint's override 'feed.count=12' is not given now");
+    refused({"pack", bedPath("hc1.toml"), "--resume", out.string()}, "is not the one the checkpoint was taken with");
+    writeText(bedCopy, readText(bedCopy) + "\n# edited\n");
+    refused({"pack", "--resume", out.string()}, "texts differ");
+    // Damaged: cut short.
+    writeText(out / "checkpoint.vdbpack", checkpoint.substr(0, checkpoint.size() / 2));
+    const Exit cut = run({"pack", "--resume", out.string()});
+    EXPECT_EQ(cut.code, 1) << cut;
+    EXPECT_NE(cut.err.find((out / "checkpoint.vdbpack").string() + " is damaged"), std::string::npos) << cut;
+    // Nothing to resume.
+    const Exit none = run({"pack", "--resume", (mDir / "nothing").string()});
+    EXPECT_EQ(none.code, 1) << none;
+    EXPECT_NE(none.err.find("no checkpoint to resume in"), std::string::npos) << none;
 }
 
 TEST_F(CliTest, RerunReplacesTheOutputFilesAtomically)

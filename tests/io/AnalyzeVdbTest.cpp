@@ -318,3 +318,56 @@ TEST(AnalyzeBed, ActiveTilesAreSolid)
     EXPECT_GT(res.solidVoxels, 0);
     for (size_t n = 0; n < ref.radial.size(); ++n) EXPECT_EQ(res.radial[n].voidage, ref.radial[n].voidage);
 }
+
+namespace {
+
+/// A bed file whose one pellet kind is the mesh @a file (as the key gives it).
+std::string meshBedText(const std::string& file)
+{
+    return "[grid]\nvoxel_size = 0.5\n\n[container]\ntype = \"column\"\ninner_diameter = 40\nheight = 30\n\n"
+           "[[pellets]]\nname = \"m\"\nshape = \"mesh\"\nfile = \"" + file + "\"\ncount = 3\n\n[analysis]\nrings = 20\n";
+}
+
+/// @return the notes of the analysis of the chain bed written with @a bedText stored
+std::vector<std::string> notesWithStoredBed(const AnalysisTempDir& dir, const std::string& bedText)
+{
+    auto meta = columnMetadata(20, 30, 5);
+    meta["bed_file"] = bedText;
+    writeChainBed(dir.file("bed.vdb"), 0.5, meta);
+    return analyzeBed(dir.file("bed.vdb"), params(10, 5, 5.0), noImages()).notes;
+}
+
+bool anyNote(const std::vector<std::string>& notes, const std::string& part)
+{
+    return std::any_of(notes.begin(), notes.end(), [&](const std::string& n) { return n.find(part) != std::string::npos; });
+}
+
+} // namespace
+
+TEST(AnalyzeBed, ABedFromElsewhereOpensNoMeshFileOutsideItsFolder)
+{
+    // The bed text stored in a .vdb names the files of its mesh pellets. A .vdb from
+    // elsewhere must not make the analysis open a file outside its folder: by an absolute
+    // path, by "..", or through a symbolic link in the folder. A mesh inside the folder
+    // is read, and a bed file the user names (--bed) is read wherever it points.
+    AnalysisTempDir dir;
+    const std::string mesh = std::string(VDBPACK_SOURCE_DIR) + "/data/meshes/cylinder-5x5.stl";
+    const std::string outside = "names a file outside";
+    EXPECT_TRUE(anyNote(notesWithStoredBed(dir, meshBedText(mesh)), outside));
+    EXPECT_TRUE(anyNote(notesWithStoredBed(dir, meshBedText("../x.stl")), outside));
+    std::filesystem::create_symlink(mesh, dir.file("link.stl"));
+    EXPECT_TRUE(anyNote(notesWithStoredBed(dir, meshBedText("link.stl")), outside));
+
+    std::filesystem::copy_file(mesh, dir.file("inside.stl"));
+    const std::vector<std::string> inside = notesWithStoredBed(dir, meshBedText("inside.stl"));
+    EXPECT_FALSE(anyNote(inside, "cannot be read")) << (inside.empty() ? "" : inside.front());
+
+    // The stored text is refused only for its mesh: the bed file given by the user is read.
+    writeFileAtomic(dir.file("mine.toml"), meshBedText(mesh));
+    AnalyzeOptions o = noImages();
+    o.bedFile = dir.file("mine.toml");
+    auto meta = columnMetadata(20, 30, 5);
+    meta["bed_file"] = meshBedText(mesh);
+    writeChainBed(dir.file("bed.vdb"), 0.5, meta);
+    EXPECT_FALSE(anyNote(analyzeBed(dir.file("bed.vdb"), params(10, 5, 5.0), o).notes, outside));
+}

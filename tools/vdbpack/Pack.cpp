@@ -6,6 +6,7 @@
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/BedFile.h>
+#include <vdbpack/io/Checkpoint.h>
 #include <vdbpack/io/PackOutput.h>
 #include <vdbpack/io/Replicates.h>
 #include <vdbpack/io/StartPoses.h>
@@ -20,6 +21,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <unistd.h>
 
 namespace vdbpack::cli {
@@ -48,7 +50,20 @@ struct PackCliOptions {
     std::string from;                    ///< --from: the pose table the run starts from
     std::vector<StartPellet> startPellets; ///< its pellets (run())
     std::vector<std::string> overrides;
+    double checkpointEvery = 300;        ///< --checkpoint-every (s; 0: off)
+    long long checkpointSteps = 0;       ///< --checkpoint-steps (0: off)
+    std::string resume;                  ///< --resume: the output folder to go on in
 };
+
+/// @return true when the first word of `pack` is an override (section.key=value naming no file)
+bool looksLikeOverride(const std::string& word)
+{
+    std::error_code ec;
+    return word.find('=') != std::string::npos && !std::filesystem::exists(word, ec);
+}
+
+/// The default of --checkpoint-every (s): a long run loses at most five minutes to a kill.
+constexpr double DEFAULT_CHECKPOINT_SECONDS = 300;
 
 /// The progress line on stderr: rewritten in place on a terminal, a plain line every few
 /// seconds otherwise.
@@ -99,30 +114,110 @@ private:
     std::chrono::steady_clock::time_point mLast = mStart;
 };
 
+/// The observer of a run: the progress line, the stop on a signal, and the checkpoints
+/// (every --checkpoint-every seconds of wall time or --checkpoint-steps steps, and at a stop).
+class RunObserver final : public PackObserver {
+public:
+    RunObserver(ProgressLine& line, std::string outDir, Checkpoint base, double everySeconds, long long everySteps)
+        : mLine(line), mOutDir(std::move(outDir)), mCp(std::move(base)), mEvery(everySeconds), mEverySteps(everySteps)
+    {
+    }
+
+    bool interrupted() override { return mLine.interrupted(); }
+    void progress(const PackProgress& p) override { mLine.progress(p); }
+
+    bool checkpointDue(int64_t step, bool stopping) override
+    {
+        if (mEvery <= 0 && mEverySteps <= 0) return false; // checkpoints off
+        if (stopping || (mEverySteps > 0 && step % mEverySteps == 0)) return true;
+        return mEvery > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - mLast).count() >= mEvery;
+    }
+
+    void checkpoint(int64_t step, const std::string& state) override
+    {
+        const auto now = std::chrono::steady_clock::now();
+        mLast = now;
+        Checkpoint cp = mCp; // the run's record; the state is new
+        cp.step = step;
+        cp.wallSeconds = mCp.wallSeconds + std::chrono::duration<double>(now - mStart).count();
+        cp.checkpoints = mCp.checkpoints + mWritten + 1;
+        cp.engineState = state;
+        try {
+            writeCheckpoint(mOutDir, cp);
+            ++mWritten;
+            mLastStep = step;
+        } catch (const Error& e) {
+            // The run goes on: the previous checkpoint is intact, and the bed may still be written.
+            std::fprintf(stderr, "\nvdbpack: warning: checkpoint at step %lld not written: %s; the previous one is kept\n",
+                         (long long)step, e.what());
+        }
+    }
+
+    /// @return checkpoints this segment wrote
+    int64_t written() const { return mWritten; }
+    /// @return the step of the last checkpoint written, or -1
+    int64_t lastStep() const { return mLastStep; }
+
+private:
+    ProgressLine& mLine;
+    std::string mOutDir;
+    Checkpoint mCp;
+    double mEvery;
+    long long mEverySteps;
+    int64_t mWritten = 0, mLastStep = -1;
+    std::chrono::steady_clock::time_point mStart = std::chrono::steady_clock::now();
+    std::chrono::steady_clock::time_point mLast = mStart;
+};
+
 /// Pack one replicate into @a outDir, analyse it, and return the exit code of the run.
+/// @param resume  the checkpoint to go on from (`--resume`), or null for a new run
 int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std::string& outDir, int threads,
-            const PackCliOptions& o)
+            const PackCliOptions& o, const Checkpoint* resume = nullptr)
 {
     checkOutputDirectory(outDir); // fail before a long run, not after it
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    if (!resume && fs::exists(checkpointPath(outDir), ec))
+        std::fprintf(stderr, "vdbpack: warning: %s holds the checkpoint of an earlier run; this new run replaces it "
+                     "(to go on with that run instead: vdbpack pack --resume %s)\n", outDir.c_str(), outDir.c_str());
+    // What the checkpoints record: the run as it was started.
+    Checkpoint base;
+    if (resume) {
+        base = *resume;
+        base.resumes = resume->resumes + 1;
+        base.engineState.clear();
+    } else {
+        base.run = checkpointRun(bed, overrides, o.from, commandLine(), o.analyze, o.report);
+    }
     gSignal = 0;
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
     ProgressLine line(o.quiet);
+    RunObserver observer(line, outDir, base, o.checkpointEvery, o.checkpointSteps);
     PackOptions opt;
     opt.threads = threads;
-    opt.observer = &line;
+    opt.observer = &observer;
     opt.startPellets = o.startPellets;
+    if (resume) opt.resumeState = &resume->engineState;
     const std::clock_t cpu0 = std::clock();
     PackResult res = packBed(bed, opt);
     line.finish();
 
     RunInfo info;
-    info.commandLine = commandLine();
+    info.commandLine = resume ? resume->run.commandLine : commandLine();
     info.overrides = overrides;
     info.threads = threads;
     info.cpuSeconds = double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     info.peakMemoryKb = processPeakMemoryKb();
-    info.startPoses = o.from;
+    info.startPoses = resume ? resume->run.startPoses : o.from;
+    info.checkpointEverySeconds = o.checkpointEvery;
+    info.checkpointsWritten = base.checkpoints + observer.written();
+    if (resume) {
+        info.resumes = base.resumes;
+        info.resumedFromStep = res.resumedFromStep;
+        info.wallSecondsAllSegments = resume->wallSeconds + res.wallSeconds;
+        info.resumeCommandLine = commandLine();
+    }
     writePackOutput(outDir, bed, res, info);
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
@@ -134,12 +229,21 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     std::printf("wrote %s/{bed.vdb,pellets.csv,run.json,bed.toml,effective-bed.toml}\n", outDir.c_str());
     if (res.stopped == StopReason::Interrupted) {
         std::fprintf(stderr, "vdbpack: interrupted; the bed packed so far is in %s (run.json: \"stopped\": \"interrupted\")\n", outDir.c_str());
+        if (observer.lastStep() == int64_t(res.steps))
+            std::fprintf(stderr, "vdbpack: checkpoint at step %lld in %s; go on with: vdbpack pack --resume %s\n",
+                         (long long)res.steps, checkpointPath(outDir).c_str(), outDir.c_str());
+        else if (fs::exists(checkpointPath(outDir), ec))
+            std::fprintf(stderr, "vdbpack: no checkpoint written at the stop; the last one, %s, resumes an earlier step: "
+                         "vdbpack pack --resume %s\n", checkpointPath(outDir).c_str(), outDir.c_str());
         return EXIT_INTERRUPTED;
     }
+    // The run has ended: its checkpoint has nothing left to resume.
+    fs::remove(checkpointPath(outDir), ec);
     if (o.analyze && !res.pellets.empty()) {
         // The same analysis as `vdbpack analyze`, with the bed file's [analysis] defaults.
         AnalyzeOptions ao;
         ao.images = o.report; // --no-report: no report.html, so no pictures either
+        ao.bed = &bed;        // its shapes: the bed text stored in bed.vdb opens no mesh outside the folder
         const VoidageResult r = analyzeBed(outDir + "/bed.vdb", bed.analysis, ao);
         WriteOptions w;
         w.commandLine = commandLine();
@@ -162,11 +266,57 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     return EXIT_OK;
 }
 
+/// `pack --resume OUT`: the run of OUT's checkpoint, checked against what the command
+/// line gives (a bed file, overrides, --from: each must be the checkpoint's), and resumed.
+int resumeRun(PackCliOptions& o, const std::vector<std::string>& given)
+{
+    namespace fs = std::filesystem;
+    if (!o.outDir.empty() && fs::path(o.outDir).lexically_normal() != fs::path(o.resume).lexically_normal())
+        throw Error("--resume " + o.resume + " goes on in its own folder; leave out -o " + o.outDir);
+    if (o.replicates > 1)
+        throw Error("--resume resumes one run: resume each replicate's folder on its own (vdbpack pack --resume " + o.resume +
+                    "/seed-S), then average them with vdbpack aggregate");
+    const Checkpoint cp = readCheckpoint(o.resume);
+    const std::string path = checkpointPath(o.resume);
+    // The bed file: the one named now, else the checkpoint's (as named, or absolute).
+    std::error_code ec;
+    std::string bedFile = o.bedFile;
+    if (bedFile.empty()) bedFile = fs::exists(cp.run.bedFile, ec) ? cp.run.bedFile : cp.run.bedFileAbsolute;
+    if (!fs::exists(bedFile, ec))
+        throw Error("cannot resume from " + path + ": its bed file " + cp.run.bedFile + " is not found (nor " +
+                    cp.run.bedFileAbsolute + "); name it: vdbpack pack BED.toml --resume " + o.resume);
+    const std::vector<std::string> overrides = given.empty() ? cp.run.overrides : given;
+    const std::string from = o.from.empty() ? cp.run.startPoses : o.from;
+    if (!from.empty() && !fs::exists(from, ec))
+        throw Error("cannot resume from " + path + ": its start poses " + from + " are not found");
+    Bed bed = loadBedFile(bedFile);
+    applyOverrides(bed, overrides);
+    checkCheckpointMatches(cp, checkpointRun(bed, overrides, from, commandLine(), o.analyze, o.report), path);
+    o.analyze = o.analyze && cp.run.analyze;
+    o.report = o.report && cp.run.report;
+    o.from = from;
+    const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    std::fprintf(stderr, "vdbpack: resuming %s from step %lld (checkpoint %s; resumed %d time%s before)\n", o.resume.c_str(),
+                 (long long)cp.step, path.c_str(), cp.resumes, cp.resumes == 1 ? "" : "s");
+    return packOne(bed, overrides, o.resume, threads, o, &cp);
+}
+
 int run(PackCliOptions& o)
 {
+    if (looksLikeOverride(o.bedFile)) {
+        o.overrides.insert(o.overrides.begin(), o.bedFile);
+        o.bedFile.clear();
+    }
     std::vector<std::string> overrides = o.overrides;
     if (o.seed >= 0) overrides.push_back("packing.seed=" + std::to_string(o.seed));
     if (!o.mode.empty()) overrides.push_back("packing.mode=" + o.mode);
+    if (!o.resume.empty()) return resumeRun(o, overrides);
+    if (o.bedFile.empty() || o.outDir.empty()) {
+        std::fprintf(stderr, "vdbpack: error: pack needs %s: vdbpack pack BED.toml -o OUTDIR, or vdbpack pack --resume OUTDIR\n",
+                     o.bedFile.empty() ? "a bed file" : "an output folder (-o OUTDIR)");
+        return EXIT_USAGE;
+    }
 
     Bed bed = loadBedFile(o.bedFile);
     applyOverrides(bed, overrides);
@@ -212,8 +362,13 @@ Runner addPackCommand(CLI::App& app)
 {
     auto o = std::make_shared<PackCliOptions>();
     CLI::App* sub = app.add_subcommand("pack", "Pack a bed: pour its pellets into its container and write the bed");
-    sub->add_option("bed", o->bedFile, "bed file (TOML), see docs/bed-file.md")->required()->check(CLI::ExistingFile);
-    sub->add_option("-o,--output", o->outDir, "output folder (created if needed)")->required();
+    // With --resume the bed file may be left out, and an override then comes first: a
+    // first word with '=' that names no file is taken as one (run()).
+    sub->add_option("bed", o->bedFile, "bed file (TOML), see docs/bed-file.md (with --resume: optional, checked)")
+        ->check([](const std::string& s) {
+            return looksLikeOverride(s) ? std::string() : CLI::ExistingFile(s);
+        });
+    sub->add_option("-o,--output", o->outDir, "output folder (created if needed)");
     sub->add_option("--seed", o->seed, "random seed (overrides packing.seed)")->check(CLI::NonNegativeNumber);
     sub->add_option("--threads", o->threads, "worker threads (default: all cores); the bed does not depend on it")
         ->check(CLI::PositiveNumber);
@@ -229,12 +384,22 @@ Runner addPackCommand(CLI::App& app)
                     "and settle it: its pellets are the run's and nothing more is fed; a pellet whose voxels overlap a "
                     "neighbour's is moved to the nearest free place within 1 mm")
         ->check(CLI::ExistingFile);
+    sub->add_option("--checkpoint-every", o->checkpointEvery,
+                    "write OUTDIR/checkpoint.vdbpack every this many seconds of wall time, and at SIGINT/SIGTERM "
+                    "(0: no checkpoints)")
+        ->check(CLI::NonNegativeNumber)
+        ->default_val(DEFAULT_CHECKPOINT_SECONDS);
+    sub->add_option("--checkpoint-steps", o->checkpointSteps, "also write a checkpoint every this many steps (0: not by steps)")
+        ->check(CLI::NonNegativeNumber);
+    sub->add_option("--resume", o->resume,
+                    "go on with the run whose checkpoint is in this output folder; it ends with the bed the run would "
+                    "have packed uninterrupted (a bed file, overrides or --from given too must be the checkpoint's)");
     sub->add_flag("!--no-analysis", o->analyze, "skip the voidage analysis at the end");
     sub->add_flag("!--no-report", o->report, "analyse, but write no report.html or pictures");
     sub->add_option("overrides", o->overrides, "bed-file overrides section.key=value, e.g. packing.rebound_probability=0.3");
     sub->footer("Exit codes: 0 packed; 1 error; 2 bad command line; 3 feeding blocked (container full); "
                 "4 max_steps reached before the bed settled; 130 interrupted. In cases 3, 4 and 130 the bed packed so far "
-                "is written.");
+                "is written; at 130 also a checkpoint, unless --checkpoint-every 0.");
     return [o] { return run(*o); };
 }
 

@@ -41,6 +41,7 @@ struct AnalyzeOptions {
     std::string gridName;      ///< solid grid to use; "" picks pellet_id, then density, then the only grid
     std::string pelletsCsv;    ///< pose table; "" uses pellets.csv next to the .vdb when present
     std::string bedFile;       ///< bed file giving the pellet shapes; "" uses the one in the metadata
+    const Bed* bed = nullptr;  ///< the bed itself, when the caller has it (pack): its shapes, before bedFile
     int orientationBins = 9;   ///< bins of the orientation histograms over 0..90 degrees
     bool images = true;        ///< render the cross-sections and the 3-D picture
 };

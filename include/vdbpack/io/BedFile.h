@@ -58,6 +58,11 @@ Bed loadBedFile(const std::string& path);
 /// relative mesh paths.
 Bed parseBed(const std::string& text, const std::string& sourceName, const std::string& baseDir = ".");
 
+/// As parseBed(), for bed text stored in a file from elsewhere (a .vdb's metadata): a mesh
+/// file it names is opened only when it lies inside @a folder (the stored file's folder),
+/// symbolic links followed; one outside is an error of its `file` key, and is not opened.
+Bed parseStoredBed(const std::string& text, const std::string& sourceName, const std::string& folder);
+
 /// Apply command-line overrides "section.key=value" (e.g. "packing.rebound_probability=0.3",
 /// "grid.voxel_size=0.4") and re-validate.
 /// @throws BedFileError naming the override that is unknown or invalid

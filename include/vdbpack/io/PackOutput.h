@@ -1,7 +1,8 @@
 /// @file io/PackOutput.h
 /// @brief The output folder of a packing run: bed.vdb, pellets.csv, run.json and a copy
-/// of the bed file. Every file is written atomically (temporary file, then rename), so
-/// nothing already in the folder is ever left half-overwritten.
+/// of the bed file. The files are written into a staging folder inside the output folder
+/// and renamed into place once all are written, so nothing already in the folder is ever
+/// left half-overwritten, and a failed write (a full disk) leaves all of it as it was.
 #pragma once
 
 #include <vdbpack/Files.h> // checkOutputDirectory()
@@ -22,6 +23,13 @@ struct RunInfo {
     double cpuSeconds = 0;               ///< process CPU time of the run
     long peakMemoryKb = 0;               ///< peak resident memory of the process when packBed() returned (kB)
     std::string startPoses;              ///< the pose table the run started from (`pack --from`), or ""
+    double checkpointEverySeconds = 0;   ///< `pack --checkpoint-every` (0: no checkpoints by time)
+    int64_t checkpointsWritten = 0;      ///< checkpoints written by the run, all segments
+    // A resumed run (`pack --resume`): its record names the command that started it.
+    int resumes = 0;                     ///< times the run was resumed
+    int64_t resumedFromStep = -1;        ///< the step this segment went on from
+    double wallSecondsAllSegments = 0;   ///< packing wall time of every segment, this one included
+    std::string resumeCommandLine;       ///< the command that resumed it
 };
 
 /// @return the peak resident memory of this process so far (kB, getrusage's ru_maxrss)

@@ -59,6 +59,15 @@ public:
                            const std::vector<PelletStatus>& /*status*/) {}
     /// @return true when afterStep() should be called
     virtual bool wantsPoses() const { return false; }
+    /// Polled at the start of every step but the run's first (or the first after a
+    /// resume), and at a stop by interrupted(): return true to have checkpoint() called
+    /// before the step. @param stopping  true when interrupted() has just returned true
+    virtual bool checkpointDue(int64_t /*step*/, bool /*stopping*/) { return false; }
+    /// Receives the engine's whole state at the start of step @a step (poses, statuses,
+    /// settling windows, the feeder, the counters, the remembered blockers): a run given
+    /// it as PackOptions::resumeState goes on exactly as this one would. May throw; the
+    /// exception ends the run.
+    virtual void checkpoint(int64_t /*step*/, const std::string& /*state*/) {}
 };
 
 /// A pellet placed at a given pose before the first step (instead of being fed).
@@ -87,6 +96,11 @@ struct PackOptions {
     /// The bed does not depend on it (a step that reads higher is played again); tests
     /// set it small to make that happen.
     int readyMarginVoxels = 0;
+    /// The state a checkpoint() received: the run goes on from it (startPellets are then
+    /// ignored, the state holds every pellet), and ends with the very bed the run that
+    /// wrote it would have packed. Only for the same PackInput: the engine checks the
+    /// domain, the voxel size and the pellet kinds, the caller the rest (io/Checkpoint.h).
+    const std::string* resumeState = nullptr;
 };
 
 struct PackResult {
@@ -110,6 +124,7 @@ struct PackResult {
     long startNudged = 0;              ///< start pellets moved within START_NUDGE_MM to a free place
     long startLifted = 0;              ///< start pellets lifted further to a free place
     double startLiftMaxMm = 0;         ///< the largest lift (mm)
+    int64_t resumedFromStep = -1;      ///< the step the run went on from (PackOptions::resumeState), or -1
 };
 
 /// Pack @a bed (io's Bed is a PackInput). Never throws for a run that merely stops early (see PackResult::stopped);
