@@ -119,6 +119,7 @@ nlohmann::json runRecord(const Bed& bed, const PackResult& res, const RunInfo& i
     if (!meshes.empty()) j["mesh_pellets"] = meshes;
     j["checkpoint_every_s"] = info.checkpointEverySeconds;
     j["checkpoints_written"] = info.checkpointsWritten;
+    j["checkpoint_seconds"] = info.checkpointSeconds;
     if (info.resumes > 0) {
         j["resumes"] = info.resumes;
         j["resumed_from_step"] = info.resumedFromStep;
@@ -203,7 +204,11 @@ void writePackOutput(const std::string& outDir, const Bed& bed, const PackResult
         names.push_back("effective-bed.toml");
     } catch (const Error& e) {
         fs::remove_all(stage, ec);
-        throw IoError("cannot write the bed into " + outDir + ": " + e.what() + "; the folder's earlier files are as they were");
+        // The message names the file by its final name, not the staging folder's.
+        std::string why = e.what();
+        const std::string staged = (stage / "").string();
+        for (size_t at; (at = why.find(staged)) != std::string::npos;) why.replace(at, staged.size(), (dir / "").string());
+        throw IoError(why + "; nothing was written into " + outDir + ", whose earlier files are as they were");
     } catch (...) {
         fs::remove_all(stage, ec);
         throw;

@@ -19,11 +19,22 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <type_traits>
 
 namespace vdbpack {
 
 namespace {
+
+/// openvdb::io::File's writer on a stream of ours: the same bytes (a seekable archive,
+/// with grid offsets), and the stream's state is ours to check.
+class CheckedArchive final : public openvdb::io::Archive {
+public:
+    void writeTo(std::ostream& os, const openvdb::GridCPtrVec& grids, const openvdb::MetaMap& meta) const
+    {
+        Archive::write(os, grids, /*seekable=*/true, meta);
+    }
+};
 
 using vdbkeys::CONTAINER;
 using vdbkeys::DENSITY;
@@ -168,19 +179,21 @@ void writeBedVdb(const std::string& path, const BedVdb& bed)
     meta.insertMeta(VERSION, openvdb::StringMetadata(version()));
 
     writeAtomic(path, [&](const std::string& tmp) {
-        // Create the file ourselves first: OpenVDB's message would not say why it failed.
-        std::FILE* f = std::fopen(tmp.c_str(), "wb");
-        if (!f) throw IoError("cannot write " + path + ": " + std::strerror(errno));
-        std::fclose(f);
+        // Our own stream, checked once written: openvdb::io::File::write() ignores a failed
+        // write (a full disk) and would leave a cut-short file for the rename.
+        std::ofstream os(tmp, std::ios::binary | std::ios::trunc);
+        if (!os) throw IoError("cannot write " + path + ": " + std::strerror(errno));
         try {
-            openvdb::io::File file(tmp);
-            file.write(grids, meta);
-            file.close();
+            CheckedArchive().writeTo(os, grids, meta);
         } catch (const openvdb::Exception& e) {
             throw IoError("cannot write " + path + ": " + e.what());
         } catch (const std::ios_base::failure& e) {
             throw IoError("cannot write " + path + ": " + e.what());
         }
+        errno = 0;
+        os.flush();
+        os.close();
+        if (!os) throw IoError("cannot write " + path + ": " + (errno ? std::strerror(errno) : "the write failed"));
     });
 }
 

@@ -17,6 +17,8 @@
 # during a checkpoint's write or before the first checkpoint (then the run starts again
 # from scratch, as a job script does). Checkpoints every 150 steps (--checkpoint-steps)
 # and every second (--checkpoint-every 1), so that most kills find one.
+# The "resumed from" column gives, per kill, the step of the checkpoint the run went on
+# from ("start": none yet, packed again from the start; "ended": the run had finished).
 # Exits 0 when every resumed bed is identical to its twin, 1 otherwise, 2 on bad arguments.
 set -uo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -55,16 +57,15 @@ cases=(
   "demo-s2-t2|demo.toml|2|2|feed.count=24"
   "demo-walk-s3-t2|demo.toml|3|2|feed.count=20 packing.mode=walk"
   "spheres-fill-s1-t1|spheres-dd5.toml|1|1|grid.voxel_size=0.5 feed.fill_height=25"
-  "rings-s4-t2|hc4.toml|4|2|grid.voxel_size=0.5 container.inner_diameter=50 feed.fill_height=18"
-  "rings-sleep-s5-t1|hc4.toml|5|1|grid.voxel_size=0.5 container.inner_diameter=50 feed.fill_height=18 packing.sleep=on"
+  "tubes-fill-s4-t2|ta1.toml|4|2|grid.voxel_size=0.5 feed.fill_height=10"
+  "demo-sleep-s5-t1|demo.toml|5|1|feed.count=24 packing.sleep=on"
 )
 
 now() { date +%s.%N; }
-# pack NAME-DIR THREADS ARGS...: the bed's command line
 tried=0
 identical=0
 killed=0
-printf '%-22s %-8s %-6s %s\n' attempt kills from result
+printf '%-22s %-6s %-16s %s\n' attempt kills "resumed from" result
 while [ "$killed" -lt "$kills" ]; do
   for c in "${cases[@]}"; do
     [ "$killed" -lt "$kills" ] || break
@@ -87,14 +88,21 @@ while [ "$killed" -lt "$kills" ]; do
     # One kill, or two (the second in the resumed run).
     n=$((1 + RANDOM % 2))
     froms=""
+    finished=0
+    kk=0
     for ((k = 0; k < n; ++k)); do
       delay=$(awk -v w="$wall" -v r="$RANDOM" 'BEGIN { printf "%.3f\n", w * (0.05 + 0.85 * r / 32767) }')
       "${cmd[@]}" > "$run.log" 2>&1 &
       pid=$!
       sleep "$delay"
-      if kill -KILL "$pid" 2> /dev/null; then
-        killed=$((killed + 1))
+      if ! kill -KILL "$pid" 2> /dev/null; then
+        # It ended before the kill (a resumed run is shorter than the twin).
+        wait "$pid" && finished=1
+        froms+="${froms:+,}ended"
+        break
       fi
+      killed=$((killed + 1))
+      kk=$((kk + 1))
       wait "$pid" 2> /dev/null
       if [ -f "$run/checkpoint.vdbpack" ]; then
         step=$(head -c 65536 "$run/checkpoint.vdbpack" | grep -ao '"step":[0-9]*' | head -n 1 | cut -d: -f2)
@@ -107,8 +115,8 @@ while [ "$killed" -lt "$kills" ]; do
       fi
     done
     # To the end.
-    if ! "${cmd[@]}" > "$run.log" 2>&1; then
-      printf '%-22s %-8s %-6s %s\n' "$name/$tried" "$n" "$froms" "FAILED (see $run.log)"
+    if [ "$finished" -eq 0 ] && ! "${cmd[@]}" > "$run.log" 2>&1; then
+      printf '%-22s %-6s %-16s %s\n' "$name/$tried" "$kk" "$froms" "FAILED (see $run.log)"
       continue
     fi
     if [ -e "$run/checkpoint.vdbpack" ]; then
@@ -121,7 +129,7 @@ while [ "$killed" -lt "$kills" ]; do
       result="identical"
       identical=$((identical + 1))
     fi
-    printf '%-22s %-8s %-6s %s\n' "$name/$tried" "$n" "$froms" "$result"
+    printf '%-22s %-6s %-16s %s\n' "$name/$tried" "$kk" "$froms" "$result"
   done
 done
 echo "kills sent: $killed; resumed beds identical to their twin: $identical / $tried"

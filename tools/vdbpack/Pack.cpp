@@ -129,8 +129,11 @@ public:
     bool checkpointDue(int64_t step, bool stopping) override
     {
         if (mEvery <= 0 && mEverySteps <= 0) return false; // checkpoints off
-        if (stopping || (mEverySteps > 0 && step % mEverySteps == 0)) return true;
-        return mEvery > 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - mLast).count() >= mEvery;
+        const auto now = std::chrono::steady_clock::now();
+        const bool due = stopping || (mEverySteps > 0 && step % mEverySteps == 0) ||
+                         (mEvery > 0 && std::chrono::duration<double>(now - mLast).count() >= mEvery);
+        if (due) mDueAt = now; // the engine's copy of its state is part of the checkpoint's cost
+        return due;
     }
 
     void checkpoint(int64_t step, const std::string& state) override
@@ -146,6 +149,7 @@ public:
             writeCheckpoint(mOutDir, cp);
             ++mWritten;
             mLastStep = step;
+            mSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - mDueAt).count();
         } catch (const Error& e) {
             // The run goes on: the previous checkpoint is intact, and the bed may still be written.
             std::fprintf(stderr, "\nvdbpack: warning: checkpoint at step %lld not written: %s; the previous one is kept\n",
@@ -157,6 +161,9 @@ public:
     int64_t written() const { return mWritten; }
     /// @return the step of the last checkpoint written, or -1
     int64_t lastStep() const { return mLastStep; }
+    /// @return wall time this segment spent on its checkpoints (s): the engine's copy of
+    ///         its state and the file's write
+    double seconds() const { return mSeconds; }
 
 private:
     ProgressLine& mLine;
@@ -165,8 +172,10 @@ private:
     double mEvery;
     long long mEverySteps;
     int64_t mWritten = 0, mLastStep = -1;
+    double mSeconds = 0;
     std::chrono::steady_clock::time_point mStart = std::chrono::steady_clock::now();
     std::chrono::steady_clock::time_point mLast = mStart;
+    std::chrono::steady_clock::time_point mDueAt = mStart;
 };
 
 /// Pack one replicate into @a outDir, analyse it, and return the exit code of the run.
@@ -212,6 +221,7 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     info.startPoses = resume ? resume->run.startPoses : o.from;
     info.checkpointEverySeconds = o.checkpointEvery;
     info.checkpointsWritten = base.checkpoints + observer.written();
+    info.checkpointSeconds = observer.seconds();
     if (resume) {
         info.resumes = base.resumes;
         info.resumedFromStep = res.resumedFromStep;

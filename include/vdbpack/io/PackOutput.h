@@ -25,6 +25,7 @@ struct RunInfo {
     std::string startPoses;              ///< the pose table the run started from (`pack --from`), or ""
     double checkpointEverySeconds = 0;   ///< `pack --checkpoint-every` (0: no checkpoints by time)
     int64_t checkpointsWritten = 0;      ///< checkpoints written by the run, all segments
+    double checkpointSeconds = 0;        ///< wall time this segment spent writing its checkpoints
     // A resumed run (`pack --resume`): its record names the command that started it.
     int resumes = 0;                     ///< times the run was resumed
     int64_t resumedFromStep = -1;        ///< the step this segment went on from
