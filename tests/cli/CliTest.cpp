@@ -592,10 +592,10 @@ TEST_F(CliTest, KilledRunsResumeToTheBedOfTheRunThatWasNotKilled)
     ASSERT_EQ(packDemo(mDir / "twin", bed).code, 0);
     const fs::path out = mDir / "killed";
     std::vector<std::string> args = {"pack", "-q", bedPath("demo.toml"), "-o", out.string(), "feed.count=8", "--no-analysis",
-                                     "--threads", "1", "--checkpoint-steps", "200"};
+                                     "--threads", "1", "--checkpoint-steps", "100"};
     args.insert(args.end(), bed.begin(), bed.end());
     const fs::path o = mDir / "stdout.txt", e = mDir / "stderr.txt";
-    const std::vector<std::string> resume = {"pack", "-q", "--resume", out.string(), "--checkpoint-steps", "200"};
+    const std::vector<std::string> resume = {"pack", "-q", "--resume", out.string(), "--checkpoint-steps", "100"};
     int64_t step = 0;
     for (int kill = 0; kill < 2; ++kill) {
         std::vector<std::string> a = kill == 0 ? args : resume;

@@ -228,7 +228,14 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
         info.wallSecondsAllSegments = resume->wallSeconds + res.wallSeconds;
         info.resumeCommandLine = commandLine();
     }
-    writePackOutput(outDir, bed, res, info);
+    try {
+        writePackOutput(outDir, bed, res, info);
+    } catch (const IoError& e) {
+        // A full disk at the end of a long run: the last checkpoint still holds most of it.
+        if (observer.lastStep() < 0 && !fs::exists(checkpointPath(outDir), ec)) throw;
+        throw IoError(std::string(e.what()) + "; the run's last checkpoint, " + checkpointPath(outDir) +
+                      ", is kept: make room, then vdbpack pack --resume " + outDir + " goes on from it");
+    }
     std::signal(SIGINT, SIG_DFL);
     std::signal(SIGTERM, SIG_DFL);
 
