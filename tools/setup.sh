@@ -12,7 +12,9 @@ set -euo pipefail
 
 # Everything the build, the tests and the analysis report need, from Debian 12's archive.
 # libboost-iostreams-dev: Debian's OpenVDB CMake module needs it, libopenvdb-dev does not
-# pull it in. chromium: the analysis report test renders its page headless.
+# pull it in. chromium: the analysis report test renders its page headless. clang-14 and
+# libclang-rt-14-dev (only recommended by clang, so named): the sanitizer builds and the
+# libFuzzer harnesses of tools/sanitize.sh and tools/fuzz.sh.
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libassimp-dev
@@ -20,6 +22,7 @@ PACKAGES=(
   librandom123-dev libbenchmark-dev
   libopenvdb-tools python3-openvdb python3-numpy
   chromium
+  clang-14 libclang-rt-14-dev
 )
 
 say() { echo "setup: $*" >&2; }
