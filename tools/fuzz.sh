@@ -77,7 +77,7 @@ summary() {
   printf '%-11s executions %s; %s\n' "$name" "${runs:-?}" \
     "$(sed -E 's/^#[0-9]+[[:space:]]+[A-Z]+[[:space:]]+//; s/ exec\/s.*//' <<<"$last")"
   if ((code)); then
-    echo "  FINDING (exit $code): $(grep -m1 -E 'ERROR: |SUMMARY: |fuzz: |==[0-9]+== *ERROR|Test unit written' "$log" || echo "see $log")"
+    echo "  FINDING (exit $code): $(grep -m1 -E 'ERROR: |ALARM: |fuzz: |runtime error: |terminate called' "$log" || echo "see $log")"
     grep -E 'Test unit written' "$log" | sed 's/^/  /' || true
   fi
 }

@@ -8,6 +8,7 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -90,6 +91,46 @@ void writeFloat(std::ostream& os, float f)
     char b[4];
     std::memcpy(b, &f, 4);  // STL is little endian, as is every platform we build on
     os.write(b, 4);
+}
+
+/// Assimp 5.2's PLY reader loops for ever on a header without its end_header line (it
+/// reads on past the end of the file; found by tests/fuzz/fuzz_mesh). It takes a file
+/// whose extension is .ply, or one of an extension assimp has no reader for that names
+/// "ply" in its first 200 bytes. Such a file must have the line end_header, with no NUL
+/// byte before it, within its first MAX_PLY_HEADER bytes.
+/// @throws MeshError naming the file when it has not
+void refuseUnterminatedPlyHeader(const std::string& path, const Assimp::Importer& importer)
+{
+    constexpr size_t MAX_PLY_HEADER = 1 << 20;
+    std::ifstream in(path, std::ios::binary);
+    std::string head(MAX_PLY_HEADER, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    head.resize(size_t(in.gcount()));
+
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    bool plyReader = ext == ".ply";
+    if (!plyReader && !importer.IsExtensionSupported(ext)) {
+        std::string start = head.substr(0, 200);
+        std::transform(start.begin(), start.end(), start.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        plyReader = start.find("ply") != std::string::npos;
+    }
+    if (!plyReader) return;
+
+    // Header lines up to end_header (a line of that word, then spaces or \r).
+    size_t pos = 0;
+    while (pos < head.size()) {
+        const size_t end = head.find('\n', pos);
+        if (end == std::string::npos) break;
+        std::string line = head.substr(pos, end - pos);
+        if (line.find('\0') != std::string::npos) break;
+        line.erase(line.find_last_not_of(" \t\r") + 1);
+        if (line == "end_header") return;
+        pos = end + 1;
+    }
+    throw MeshError("mesh file '" + path + "' cannot be read: a PLY file needs a header that ends with the line " +
+                    "end_header within its first " + std::to_string(MAX_PLY_HEADER >> 20) +
+                    " MB, and this one has none (or a NUL byte before it)");
 }
 
 } // namespace
@@ -223,10 +264,36 @@ TriangleMesh loadMesh(const std::string& path, double unitScale, double closeHol
     if (!std::ifstream(path, std::ios::binary))
         throw MeshError("mesh file '" + path + "' cannot be opened for reading");
 
-    // Import; assimp's own vertex joining compares normals too, so weld again below.
+    // Import, validated first: without aiProcess_ValidateDataStructure a face index beyond
+    // the vertices (a corrupt binary PLY, found by tests/fuzz/fuzz_mesh) crashes assimp's
+    // triangulation, and would reach collectMesh() as it is.
     Assimp::Importer importer;
-    const aiScene* scene =
-        importer.ReadFile(path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
+    refuseUnterminatedPlyHeader(path, importer);
+    const aiScene* scene = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+    if (!scene) {
+        throw MeshError("mesh file '" + path + "' cannot be read: " +
+                        std::string(importer.GetErrorString()));
+    }
+    // Assimp's triangulation trusts each mesh's primitive types and aborts the process
+    // (an assertion) when they name polygons the mesh does not have, as its PLY reader
+    // can leave them with a face of no vertices (found by tests/fuzz/fuzz_mesh): refuse
+    // such a face, and set the types from the faces. The scene is the importer's own,
+    // ours to change before its post-processing.
+    for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+        aiMesh& mesh = *const_cast<aiMesh*>(scene->mMeshes[m]);
+        unsigned types = 0;
+        for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+            const unsigned n = mesh.mFaces[f].mNumIndices;
+            if (n == 0)
+                throw MeshError("mesh file '" + path + "' cannot be read: face " + std::to_string(f + 1) +
+                                " of mesh " + std::to_string(m + 1) + " has no vertices");
+            types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE
+                   : n == 3 ? aiPrimitiveType_TRIANGLE : aiPrimitiveType_POLYGON;
+        }
+        mesh.mPrimitiveTypes = types;
+    }
+    // Then triangulate; assimp's own vertex joining compares normals too, so weld again below.
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices);
     if (!scene) {
         throw MeshError("mesh file '" + path + "' cannot be read: " +
                         std::string(importer.GetErrorString()));

@@ -457,6 +457,68 @@ TEST(MeshLoad, GarbageBytesAreAMeshError)
     }
 }
 
+TEST(MeshLoad, PlyHeaderWithoutEndHeaderIsAMeshErrorNotAHang)
+{
+    // assimp's PLY reader never returns on these (found by tests/fuzz/fuzz_mesh): a header
+    // cut short, and one whose end_header has a NUL byte in it; also under an extension
+    // assimp does not know, where it picks its reader by the "ply" in the file.
+    TempDir dir("plyheader");
+    const std::string cut = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
+    const std::string nul = std::string("ply\nformat ascii 1.0\nelement vertex 0\nend_\0header\n", 50);
+    for (const auto& [name, text] : {std::pair<std::string, std::string>{"cut.ply", cut}, {"nul.PLY", nul},
+                                     {"cut.vdbpacktest", cut}}) {
+        SCOPED_TRACE(name);
+        std::ofstream(dir.file(name), std::ios::binary) << text;
+        const std::string msg = meshErrorOf([&] { loadMesh(dir.file(name)); });
+        EXPECT_NE(msg.find(name), std::string::npos) << msg;
+        EXPECT_NE(msg.find("end_header"), std::string::npos) << msg;
+    }
+    // The same header with its end_header (and a Windows line end) reads as before.
+    TriangleMesh tet;
+    tet.points = {Vec3d(0, 0, 0), Vec3d(10, 0, 0), Vec3d(0, 10, 0), Vec3d(0, 0, 10)};
+    tet.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    std::ofstream(dir.file("tet.ply"), std::ios::binary)
+        << "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+           "element face 4\r\nproperty list uchar int vertex_indices\r\nend_header\r\n0 0 0\r\n10 0 0\r\n0 10 0\r\n"
+           "0 0 10\r\n3 0 2 1\r\n3 0 1 3\r\n3 0 3 2\r\n3 1 2 3\r\n";
+    EXPECT_NEAR(meshProperties(loadMesh(dir.file("tet.ply"))).volume, 1000.0 / 6.0, 1e-9);
+}
+
+TEST(MeshLoad, FaceIndexBeyondTheVerticesIsAMeshErrorNotACrash)
+{
+    // A binary PLY tetrahedron whose last face names vertex 1000 of 4: assimp's
+    // triangulation read beyond its vertices (found by tests/fuzz/fuzz_mesh) until
+    // loadMesh() had assimp validate the scene first.
+    TempDir dir("plyindex");
+    std::ofstream os(dir.file("index.ply"), std::ios::binary);
+    os << "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+          "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n";
+    const float points[4][3] = {{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}};
+    os.write(reinterpret_cast<const char*>(points), sizeof(points));
+    const int32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 1000}};
+    for (const auto& f : faces) {
+        os.put(char(3));
+        os.write(reinterpret_cast<const char*>(f), sizeof(f));
+    }
+    os.close();
+    const std::string msg = meshErrorOf([&] { loadMesh(dir.file("index.ply")); });
+    EXPECT_NE(msg.find("index.ply"), std::string::npos) << msg;
+}
+
+TEST(MeshLoad, FaceOfNoVerticesIsAMeshErrorNotAnAbort)
+{
+    // A PLY face of no vertices next to a quad: assimp's triangulation asserted (and
+    // aborted the process) on the primitive types its PLY reader left (found by
+    // tests/fuzz/fuzz_mesh).
+    TempDir dir("plyempty");
+    std::ofstream(dir.file("empty-face.ply"), std::ios::binary)
+        << "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+           "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n10 0 0\n10 10 0\n0 10 0\n"
+           "4 0 1 2 3\n0\n";
+    const std::string msg = meshErrorOf([&] { loadMesh(dir.file("empty-face.ply")); });
+    EXPECT_NE(msg.find("empty-face.ply"), std::string::npos) << msg;
+}
+
 TEST(MeshLoad, EmptyMeshIsAMeshError)
 {
     TempDir dir("empty");
