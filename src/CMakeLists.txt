@@ -20,6 +20,7 @@ add_library(vdbpack STATIC
   io/BedHelp.cpp
   io/PelletsCsv.cpp
   io/VdbFile.cpp
+  io/VdbStructure.cpp
   io/AnalyzeVdb.cpp
   io/AnalyzePoses.cpp
   io/PoseTableKinds.cpp

@@ -8,6 +8,8 @@
 #include <vdbpack/Version.h>
 #include <vdbpack/Files.h>
 
+#include "io/VdbStructure.h"
+
 #include <openvdb/io/File.h>
 
 #include <tbb/parallel_invoke.h>
@@ -119,6 +121,7 @@ VdbHeader readVdbHeader(const std::string& path)
     } else {
         throw IoError("cannot read " + path + ": " + std::strerror(errno));
     }
+    detail::checkVdbStructure(path); // lengths and counts OpenVDB would trust
     VdbHeader hdr;
     withIoErrors(path, [&] {
         openvdb::io::File file(path);
@@ -135,6 +138,7 @@ VdbHeader readVdbHeader(const std::string& path)
 openvdb::GridBase::Ptr readVdbGrid(const std::string& path, const std::string& name)
 {
     initOpenVdb();
+    detail::checkVdbStructure(path);
     openvdb::GridBase::Ptr grid;
     withIoErrors(path, [&] {
         openvdb::io::File file(path);

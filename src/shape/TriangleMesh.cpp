@@ -102,8 +102,10 @@ void writeFloat(std::ostream& os, float f)
 void refuseUnterminatedPlyHeader(const std::string& path, const Assimp::Importer& importer)
 {
     constexpr size_t MAX_PLY_HEADER = 1 << 20;
+    std::error_code ec;
+    const uintmax_t size = std::filesystem::file_size(path, ec);
     std::ifstream in(path, std::ios::binary);
-    std::string head(MAX_PLY_HEADER, '\0');
+    std::string head(ec ? MAX_PLY_HEADER : size_t(std::min<uintmax_t>(size, MAX_PLY_HEADER)), '\0');
     in.read(head.data(), std::streamsize(head.size()));
     head.resize(size_t(in.gcount()));
 

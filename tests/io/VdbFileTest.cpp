@@ -259,6 +259,41 @@ TEST(VdbFile, PyOpenVdbReadsTheFile)
     EXPECT_TRUE(idsRead || idsRefused) << out;
 }
 
+TEST(VdbFile, LengthsAndOffsetsBeyondTheFileAreRefusedBeforeOpenVdbTrustsThem)
+{
+    // OpenVDB allocates what a length in the file says and seeks where an offset says
+    // (found by tests/fuzz/fuzz_vdb_header: a 3 kB file had it allocate 2 GB).
+    TempDir dir;
+    std::vector<VoxelSet> sets;
+    const std::string good = dir.file("good.vdb");
+    writeBedVdb(good, makeBed(sets));
+    const std::string bytes = readFile(good);
+    auto corrupt = [&](const std::string& name, const std::string& after, size_t offset, const std::string& value) {
+        std::string b = bytes;
+        const size_t at = b.find(after);
+        EXPECT_NE(at, std::string::npos) << after;
+        b.replace(at + after.size() + offset, value.size(), value);
+        writeFileAtomic(dir.file(name), b);
+        return dir.file(name);
+    };
+    // The value size of the metadata "seed" (a string "42"): 2 GB.
+    const std::string seedType = std::string("seed\x06\0\0\0string", 14);
+    const std::string bigValue = corrupt("big-value.vdb", seedType, 0, std::string("\xf0\xff\xff\x7f", 4));
+    for (auto read : {+[](const std::string& p) { readVdbHeader(p); }, +[](const std::string& p) { readVdbGrid(p, "pellet_id"); }}) {
+        const std::string msg = ioErrorOf([&] { read(bigValue); });
+        EXPECT_NE(msg.find(bigValue), std::string::npos) << msg;
+        EXPECT_NE(msg.find("metadata value of 2147483632 bytes, more than the file has left"), std::string::npos) << msg;
+    }
+    // The first grid's offset (after its type name and an empty instance parent) beyond the end.
+    const std::string far = std::string("\xff\xff\xff\x00\0\0\0\0", 8);
+    const std::string badOffset = corrupt("bad-offset.vdb", "_5_4_3", 4, far);
+    const std::string msg = ioErrorOf([&] { readVdbHeader(badOffset); });
+    EXPECT_NE(msg.find(badOffset), std::string::npos) << msg;
+    EXPECT_NE(msg.find("grid 1's offsets 16777215"), std::string::npos) << msg;
+    // The file itself reads.
+    EXPECT_EQ(readVdbHeader(good).grids.size(), 3u);
+}
+
 TEST(VdbFile, ReadMissingFileNamesIt)
 {
     TempDir dir;

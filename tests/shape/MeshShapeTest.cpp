@@ -465,8 +465,10 @@ TEST(MeshLoad, PlyHeaderWithoutEndHeaderIsAMeshErrorNotAHang)
     TempDir dir("plyheader");
     const std::string cut = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n";
     const std::string nul = std::string("ply\nformat ascii 1.0\nelement vertex 0\nend_\0header\n", 50);
-    for (const auto& [name, text] : {std::pair<std::string, std::string>{"cut.ply", cut}, {"nul.PLY", nul},
-                                     {"cut.vdbpacktest", cut}}) {
+    for (const auto& file : {std::pair<std::string, std::string>{"cut.ply", cut}, {"nul.PLY", nul},
+                             {"cut.vdbpacktest", cut}}) {
+        const std::string& name = file.first;
+        const std::string& text = file.second;
         SCOPED_TRACE(name);
         std::ofstream(dir.file(name), std::ios::binary) << text;
         const std::string msg = meshErrorOf([&] { loadMesh(dir.file(name)); });
