@@ -1,6 +1,27 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# ThreadSanitizer (VDBPACK_TSAN, tools/sanitize.sh --thread): only the tests of the code
+# that runs in parallel (the engine's parallel step and occupancy, the parallel mesh
+# inside tests, voxelisation and grid build), in a binary of their own, so that the
+# instrumented build compiles no more than it runs.
+if(VDBPACK_TSAN)
+  add_executable(vdbpack_tsan_tests
+    TestMain.cpp
+    packing/PackerTest.cpp
+    packing/OccupancyTest.cpp
+    shape/MeshShapeTest.cpp
+    shape/MeshVoxelizeTest.cpp
+    shape/MeshResampleTest.cpp
+    grid/GridBuildTest.cpp
+  )
+  target_include_directories(vdbpack_tsan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(vdbpack_tsan_tests PRIVATE VDBPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(vdbpack_tsan_tests PRIVATE vdbpack::vdbpack GTest::gtest vdbpack_warnings)
+  gtest_discover_tests(vdbpack_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  return()
+endif()
+
 add_executable(vdbpack_tests
   TestMain.cpp
   FormatTest.cpp

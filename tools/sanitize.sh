@@ -1,54 +1,93 @@
 #!/usr/bin/env bash
-# tools/sanitize.sh: build vdbpack and its tests with AddressSanitizer and
-# UndefinedBehaviorSanitizer (-DVDBPACK_SANITIZE=ON) in build-sanitize/ and run the suite.
+# tools/sanitize.sh: build vdbpack and its tests with sanitizers and run them.
 #
-#   tools/sanitize.sh                 configure (once), build, run every test
-#   tools/sanitize.sh -R CliTest      extra arguments go to ctest
+#   tools/sanitize.sh                 AddressSanitizer + UndefinedBehaviorSanitizer: the whole suite
+#                                     and the fuzz corpus replays, in build-sanitize/
+#   tools/sanitize.sh --thread        ThreadSanitizer: the tests of the parallel code, in build-tsan/
+#   tools/sanitize.sh --configure     configure only (tools/fuzz.sh builds its harnesses itself)
+#   tools/sanitize.sh -R CliTest      other arguments go to ctest
 #
-# A Debug build at -Og (assertions on). Not RelWithDebInfo at -O1: there GCC 12's
-# -fsanitize=object-size (part of -fsanitize=undefined) reports a false "load of address
-# ... with insufficient space for an object of type 'double'" in the insertion sort of
-# src/shape/AnalyticShapes.cpp (sortByStart: std::swap(*(j - 1), *j) within a std::array);
-# a standalone copy of that loop reproduces it at -O1 and -O2, not at -O0 or -Og. The
-# report is unrecoverable (-fno-sanitize-recover), so it cannot be suppressed at run time,
-# and -fno-sanitize=object-size cannot be added from here (it would have to come after
-# CMakeLists.txt's -fsanitize=undefined). The slowest tests run 3 to 20 times faster at
-# -Og than at -O0.
+# Both builds use Debian's clang 14 at -O1 -g (RelWithDebInfo). ASan + UBSan: the library,
+# the program, the tests and the libFuzzer harnesses of tests/fuzz (-DVDBPACK_SANITIZE=ON
+# -DVDBPACK_FUZZ=ON), one build for the suite and the fuzzing. LeakSanitizer stays on
+# (ASan's default on Linux): the suite gets no leak report, from our code or from the
+# libraries. The tests that are too slow there are named, with the reason, in
+# tests/sanitize-skip.txt, and are the only ones left out.
+# Why clang and not GCC: at -O1 and -O2, GCC 12's -fsanitize=object-size (part of
+# -fsanitize=undefined) reports a false "load of address ... with insufficient space for
+# an object of type 'double'" in the insertion sort of src/shape/AnalyticShapes.cpp
+# (sortByStart: std::swap(*(j - 1), *j) within a std::array; a standalone copy of the
+# loop reproduces it at -O1 and -O2, not at -O0 or -Og), so a GCC build had to be a slow
+# -Og Debug build. Clang 14 has no such report at -O1, and it has libFuzzer.
+# ThreadSanitizer (-DVDBPACK_TSAN=ON): the library and vdbpack_tsan_tests (the engine's
+# parallel step and occupancy, parallel mesh queries, voxelisation and grid build;
+# tests/CMakeLists.txt), no program. OpenVDB, TBB and assimp are Debian's uninstrumented
+# libraries; tools/tsan.supp holds the suppressions of reports proven to be theirs, each
+# with its reason.
 # Environment: VDBPACK_JOBS (default 2) build and test jobs; VDBPACK_SANITIZE_DIR (default
-# build-sanitize).
+# build-sanitize) and VDBPACK_TSAN_DIR (default build-tsan) the build folders.
 set -euo pipefail
 
 say() { echo "sanitize: $*" >&2; }
 die() { echo "sanitize: error: $*" >&2; exit 1; }
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-dir="${VDBPACK_SANITIZE_DIR:-$root/build-sanitize}"
 jobs="${VDBPACK_JOBS:-2}"
+thread=0
+configureOnly=0
+ctestArgs=()
+for arg in "$@"; do
+  case "$arg" in
+    --thread) thread=1 ;;
+    --configure) configureOnly=1 ;;
+    -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) ctestArgs+=("$arg") ;;
+  esac
+done
 
 # The sanitizer options hold for the build too: gtest_discover_tests runs the instrumented
 # test binary at build time to list its tests.
-# LeakSanitizer stays on (ASan's default on Linux): a full run of the suite gets no leak
-# report, from our code or from OpenVDB's and TBB's libraries, so there is no noise to
-# silence with detect_leaks=0.
 export ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$root/tools/lsan.supp}"
+export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$root/tools/tsan.supp}"
 
 "$root/tools/setup.sh" --deps-only || die "installing the packages failed"
+command -v clang++-14 >/dev/null || die "clang++-14 not found (tools/setup.sh installs clang-14)"
 
 cd "$root"
+common=(-G Ninja -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DVDBPACK_BUILD_BENCHMARKS=OFF)
+if ((thread)); then
+  dir="${VDBPACK_TSAN_DIR:-$root/build-tsan}"
+  what="ThreadSanitizer"
+  options=(-DVDBPACK_TSAN=ON -DVDBPACK_BUILD_TOOLS=OFF)
+  targets=(vdbpack_tsan_tests)
+else
+  dir="${VDBPACK_SANITIZE_DIR:-$root/build-sanitize}"
+  what="AddressSanitizer + UndefinedBehaviorSanitizer, fuzz harnesses"
+  options=(-DVDBPACK_SANITIZE=ON -DVDBPACK_FUZZ=ON)
+  targets=(all)
+fi
+
 if [[ -f "$dir/build.ninja" ]]; then
   say "$dir is configured"
 else
-  say "configuring $dir (ASan + UBSan, Debug at -Og)"
-  cmake -S "$root" -B "$dir" -G Ninja \
-    -DCMAKE_BUILD_TYPE=Debug \
-    -DCMAKE_CXX_FLAGS_DEBUG="-Og -g" \
-    -DVDBPACK_SANITIZE=ON \
-    -DVDBPACK_BUILD_BENCHMARKS=OFF >&2 || die "cmake configure failed (see above)"
+  say "configuring $dir ($what; clang 14, -O1 -g)"
+  cmake -S "$root" -B "$dir" "${common[@]}" "${options[@]}" >&2 || die "cmake configure failed (see above)"
 fi
 
-say "building in $dir with $jobs jobs"
-cmake --build "$dir" -j"$jobs" >&2 || die "build failed (see above)"
+((configureOnly)) && exit 0
 
-say "running the tests (ASAN_OPTIONS=$ASAN_OPTIONS)"
-ctest --test-dir "$dir" -j"$jobs" --output-on-failure "$@"
+say "building in $dir with $jobs jobs"
+cmake --build "$dir" -j"$jobs" --target "${targets[@]}" >&2 || die "build failed (see above)"
+
+if ((thread)); then
+  say "running the parallel tests under ThreadSanitizer (TSAN_OPTIONS=$TSAN_OPTIONS)"
+  ctest --test-dir "$dir" -j"$jobs" --output-on-failure "${ctestArgs[@]}"
+else
+  # tests/sanitize-skip.txt: one ctest name a line, then "#" and the reason.
+  skip="$(sed -e 's/#.*//' -e 's/[[:space:]]*$//' -e '/^$/d' "$root/tests/sanitize-skip.txt" | sed 's/[][().*+?^$|\\]/\\&/g' | paste -sd'|')"
+  say "running the suite (ASAN_OPTIONS=$ASAN_OPTIONS); left out, tests/sanitize-skip.txt: ${skip:-none}"
+  ctest --test-dir "$dir" -j"$jobs" --output-on-failure ${skip:+-E "^($skip)\$"} "${ctestArgs[@]}"
+fi
