@@ -22,6 +22,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace vdbpack::detail {
 
@@ -29,6 +30,15 @@ namespace {
 
 constexpr int64_t VDB_MAGIC = 0x56444220;
 constexpr uint32_t OLDEST_FORMAT = 222;
+/// The metadata types OpenVDB reads by their size, not by the size in the file (a
+/// mismatch would have it read the rest of the file out of step).
+const std::map<std::string, uint32_t> FIXED_SIZES = {
+    {"bool", 1},   {"int32", 4},  {"int64", 8},   {"float", 4},  {"double", 8},  {"vec2i", 8},
+    {"vec2s", 8},  {"vec2d", 16}, {"vec3i", 12},  {"vec3s", 12}, {"vec3d", 24},  {"vec4i", 16},
+    {"vec4s", 16}, {"vec4d", 32}, {"mat4s", 64},  {"mat4d", 128}};
+/// Delayed-load metadata holds a mask byte and a size per leaf node of its grid: 16 M
+/// leaves are 8.6 billion voxels, and 150 MB for OpenVDB to allocate.
+constexpr uint32_t MAX_DELAYED_LOAD_LEAVES = 1u << 24;
 
 class Scanner {
 public:
@@ -82,9 +92,36 @@ public:
             fail(std::string("a ") + what + " count of " + std::to_string(count) + " entries, more than the file can hold");
         for (int32_t n = 0; n < count; ++n) {
             string("metadata name");
-            string("metadata type name");
-            skip(get<uint32_t>("metadata value size"), "metadata value");
+            const std::string type = text("metadata type name");
+            const uint32_t size = get<uint32_t>("metadata value size");
+            // OpenVDB reads a value of a known type by its type, whatever the size says.
+            const auto fixed = FIXED_SIZES.find(type);
+            if (fixed != FIXED_SIZES.end() && size != fixed->second)
+                fail("a " + type + " metadata value of " + std::to_string(size) + " bytes, not " +
+                     std::to_string(fixed->second));
+            if (type == "__delayedload" && size >= 4) {
+                // It allocates per leaf node what the first number says.
+                const uint64_t at = mPos;
+                const uint32_t leaves = get<uint32_t>("delayed-load leaf count");
+                if (leaves > MAX_DELAYED_LOAD_LEAVES)
+                    fail("delayed-load metadata for " + std::to_string(leaves) + " leaf nodes, more than " +
+                         std::to_string(MAX_DELAYED_LOAD_LEAVES));
+                seek(at, "metadata value");
+            }
+            skip(size, "metadata value");
         }
+    }
+
+    /// A string read whole (type names: short).
+    std::string text(const char* what)
+    {
+        const uint32_t n = get<uint32_t>(what);
+        if (n > left() || n > 4096) fail(std::string("a ") + what + " of " + std::to_string(n) + " bytes");
+        std::string t(n, '\0');
+        mIn.read(t.data(), std::streamsize(n));
+        if (!mIn) fail(std::string("cannot read the ") + what);
+        mPos += n;
+        return t;
     }
 
 private:

@@ -284,6 +284,11 @@ TEST(VdbFile, LengthsAndOffsetsBeyondTheFileAreRefusedBeforeOpenVdbTrustsThem)
         EXPECT_NE(msg.find(bigValue), std::string::npos) << msg;
         EXPECT_NE(msg.find("metadata value of 2147483632 bytes, more than the file has left"), std::string::npos) << msg;
     }
+    // A double that says it has 12 bytes: OpenVDB would read 8 and the rest out of step.
+    const std::string voxelType = std::string("voxel_size\x06\0\0\0double", 20);
+    const std::string outOfStep = corrupt("out-of-step.vdb", voxelType, 0, std::string("\x0c\0\0\0", 4));
+    const std::string stepMsg = ioErrorOf([&] { readVdbHeader(outOfStep); });
+    EXPECT_NE(stepMsg.find("a double metadata value of 12 bytes, not 8"), std::string::npos) << stepMsg;
     // The first grid's offset (after its type name and an empty instance parent) beyond the end.
     const std::string far = std::string("\xff\xff\xff\x00\0\0\0\0", 8);
     const std::string badOffset = corrupt("bad-offset.vdb", "_5_4_3", 4, far);
