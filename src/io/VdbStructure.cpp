@@ -99,6 +99,14 @@ public:
             if (fixed != FIXED_SIZES.end() && size != fixed->second)
                 fail("a " + type + " metadata value of " + std::to_string(size) + " bytes, not " +
                      std::to_string(fixed->second));
+            if (type == "bool") {
+                // OpenVDB reads the byte into a bool: anything but 0 or 1 is no bool
+                // (undefined behaviour where it is used; found by fuzz_vdb_header).
+                const uint64_t at = mPos;
+                const auto byte = get<unsigned char>("bool metadata value");
+                if (byte > 1) fail("a bool metadata value " + std::to_string(byte) + ", not 0 or 1");
+                seek(at, "metadata value");
+            }
             if (type == "__delayedload" && size >= 4) {
                 // It allocates per leaf node what the first number says.
                 const uint64_t at = mPos;

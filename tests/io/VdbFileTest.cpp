@@ -289,6 +289,21 @@ TEST(VdbFile, LengthsAndOffsetsBeyondTheFileAreRefusedBeforeOpenVdbTrustsThem)
     const std::string outOfStep = corrupt("out-of-step.vdb", voxelType, 0, std::string("\x0c\0\0\0", 4));
     const std::string stepMsg = ioErrorOf([&] { readVdbHeader(outOfStep); });
     EXPECT_NE(stepMsg.find("a double metadata value of 12 bytes, not 8"), std::string::npos) << stepMsg;
+    // A bool metadata value that is neither 0 nor 1.
+    {
+        openvdb::MetaMap meta;
+        meta.insertMeta("flag", openvdb::BoolMetadata(true));
+        openvdb::GridPtrVec grids{openvdb::FloatGrid::create()};
+        openvdb::io::File(dir.file("bool.vdb")).write(grids, meta);
+        std::string b = readFile(dir.file("bool.vdb"));
+        const std::string flag = std::string("flag\x04\0\0\0bool\x01\0\0\0", 16);
+        const size_t at = b.find(flag);
+        ASSERT_NE(at, std::string::npos);
+        b[at + flag.size()] = char(41);
+        writeFileAtomic(dir.file("bad-bool.vdb"), b);
+        const std::string boolMsg = ioErrorOf([&] { readVdbHeader(dir.file("bad-bool.vdb")); });
+        EXPECT_NE(boolMsg.find("a bool metadata value 41, not 0 or 1"), std::string::npos) << boolMsg;
+    }
     // The first grid's offset (after its type name and an empty instance parent) beyond the end.
     const std::string far = std::string("\xff\xff\xff\x00\0\0\0\0", 8);
     const std::string badOffset = corrupt("bad-offset.vdb", "_5_4_3", 4, far);
