@@ -14,7 +14,9 @@ set -euo pipefail
 # libboost-iostreams-dev: Debian's OpenVDB CMake module needs it, libopenvdb-dev does not
 # pull it in. chromium: the analysis report test renders its page headless. libjs-three:
 # three.js r111, which the report's 3-D view inlines (npm's current release is not
-# reachable offline; r111 is what Debian 12 ships).
+# reachable offline; r111 is what Debian 12 ships). clang-14 and libclang-rt-14-dev (only
+# recommended by clang, so named): the sanitizer builds and the libFuzzer harnesses of
+# tools/sanitize.sh and tools/fuzz.sh.
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libassimp-dev
@@ -22,6 +24,7 @@ PACKAGES=(
   librandom123-dev libbenchmark-dev
   libopenvdb-tools python3-openvdb python3-numpy
   chromium libjs-three
+  clang-14 libclang-rt-14-dev
 )
 
 say() { echo "setup: $*" >&2; }
