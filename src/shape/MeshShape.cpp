@@ -253,6 +253,20 @@ TriangleMesh polygonMesh(const std::vector<openvdb::Vec3s>& points, const std::v
     return m;
 }
 
+/// @a mesh as a narrow-band level set (3 voxels each side) at @a spacing (mm).
+openvdb::FloatGrid::Ptr levelSetOf(const TriangleMesh& mesh, double spacing)
+{
+    using namespace openvdb;
+    std::vector<Vec3s> points;
+    points.reserve(mesh.points.size());
+    for (const Vec3d& p : mesh.points) points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+    std::vector<Vec3I> triangles;
+    triangles.reserve(mesh.triangles.size());
+    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    const math::Transform::Ptr xform = math::Transform::createLinearTransform(spacing);
+    return tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, std::vector<Vec4I>(), 3.0f);
+}
+
 /// The level-set spacing of unionMesh(): 1/400 of the mesh's bounding-box diagonal, and at
 /// most a sixth of the lattice voxel @a h (when h > 0).
 double unionSpacing(const TriangleMesh& mesh, double h)
@@ -269,14 +283,7 @@ double unionSpacing(const TriangleMesh& mesh, double h)
 TriangleMesh unionMesh(const TriangleMesh& mesh, double spacing, const std::string& name)
 {
     using namespace openvdb;
-    std::vector<Vec3s> points;
-    points.reserve(mesh.points.size());
-    for (const Vec3d& p : mesh.points) points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
-    std::vector<Vec3I> triangles;
-    triangles.reserve(mesh.triangles.size());
-    for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-    const math::Transform::Ptr xform = math::Transform::createLinearTransform(spacing);
-    const FloatGrid::Ptr grid = tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, std::vector<Vec4I>(), 3.0f);
+    const FloatGrid::Ptr grid = levelSetOf(mesh, spacing);
     std::vector<Vec3s> op;
     std::vector<Vec3I> ot;
     std::vector<Vec4I> oq;
@@ -303,15 +310,7 @@ Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double
         return r;
     }
     try {
-        std::vector<Vec3s> points;
-        points.reserve(mesh.points.size());
-        for (const Vec3d& p : mesh.points) points.emplace_back(float(p.x()), float(p.y()), float(p.z()));
-        std::vector<Vec3I> triangles;
-        triangles.reserve(mesh.triangles.size());
-        for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-        const std::vector<Vec4I> noQuads;
-        const math::Transform::Ptr xform = math::Transform::createLinearTransform(fine);
-        const FloatGrid::Ptr grid = tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, noQuads, 3.0f);
+        const FloatGrid::Ptr grid = levelSetOf(mesh, fine);
 
         // The adaptive mesh's polygons are chords of the surface: it is a little smaller
         // than the solid. Move the iso-surface out by the volume it lacks over its area
