@@ -179,7 +179,7 @@ Comparison compareBeds(std::vector<ComparedBed> beds, double voxelSize, const st
         bool any = false;
         for (const ComparedBed& b : c.beds) {
             const auto it = std::find_if(b.result.figures.begin(), b.result.figures.end(),
-                                         [&](const RunFigure& r) { return r.key == key; });
+                                         [&f](const RunFigure& r) { return r.key == f.key; });
             const bool has = it != b.result.figures.end() && it->count > 0;
             f.mean.push_back(has ? it->mean : NaN);
             f.stdev.push_back(has ? it->stdev : NaN);
