@@ -17,8 +17,6 @@ namespace vdbpack::detail {
 
 namespace {
 
-constexpr double NaN = PlotSpec::AUTO;
-
 /// One colour per bed (matplotlib's tab10), the first bed's first.
 const char* const COLOURS[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};

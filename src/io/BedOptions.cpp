@@ -17,7 +17,6 @@ namespace vdbpack::detail {
 
 namespace {
 
-constexpr double INF = std::numeric_limits<double>::infinity();
 constexpr double INT_MAX_D = 2147483647.0;
 constexpr double INT64_MAX_D = 9223372036854775807.0;
 
