@@ -352,9 +352,11 @@ inline void PosedMeshColumns::insideRuns(int32_t a, int32_t b, std::vector<Span>
     const double *c, *end;
     mMesh->crossings(a, b, c, end);
     assert((end - c) % 2 == 0 && "a line crosses a closed mesh an even number of times");
-    // Inside from each odd crossing (inclusive) to the next (exclusive).
+    // Inside from each odd crossing (inclusive) to the next (exclusive). end - c, not
+    // c + 1 < end: a line without crossings has c == end == nullptr, and nullptr + 1 is
+    // undefined (UBSan's pointer-overflow check, tools/sanitize.sh).
     const size_t first = runs.size();
-    for (; c + 1 < end; c += 2) {
+    for (; end - c >= 2; c += 2) {
         const int32_t k0 = firstAtOrAbove(c[0]), k1 = firstAtOrAbove(c[1]) - 1;
         if (k0 > k1) continue;
         if (runs.size() > first && runs.back().z1 >= k0 - 1) runs.back().z1 = std::max(runs.back().z1, k1);
