@@ -4,6 +4,9 @@
 #   tools/fuzz.sh                       every harness for 60 s, one after another
 #   tools/fuzz.sh -t 600 -j 2 mesh vdb_header
 #                                       those two for 600 s each, two at once
+#   tools/fuzz.sh --seed 1 --runs bed_file=100000,mesh=500
+#                                       a fixed number of inputs from a fixed seed: the
+#                                       same inputs on every run of the same build (CI)
 #   tools/fuzz.sh --list                the harnesses
 #
 # Harnesses: bed_file (bed-file text to a Bed), overrides (section.key=value), pose_table
@@ -27,11 +30,22 @@ dir="${VDBPACK_SANITIZE_DIR:-$root/build-sanitize}"
 all=(bed_file overrides pose_table mesh vdb_header)
 seconds=60
 parallel=1
+seed=""
+declare -A runsOf
 names=()
 while (($#)); do
   case "$1" in
     -t|--time) seconds="${2:?}"; shift ;;
     -j|--jobs) parallel="${2:?}"; shift ;;
+    --seed) seed="${2:?}"; [[ "$seed" =~ ^[0-9]+$ && "$seed" -gt 0 ]] || die "--seed takes a whole number > 0, not '$seed'"; shift ;;
+    --runs)
+      IFS=, read -r -a pairs <<<"${2:?}"
+      for pair in "${pairs[@]}"; do
+        [[ "$pair" =~ ^([a-z_]+)=([0-9]+)$ && " ${all[*]} " == *" ${BASH_REMATCH[1]} "* ]] \
+          || die "--runs takes NAME=COUNT,... of the harnesses (${all[*]}), not '$pair'"
+        runsOf[${BASH_REMATCH[1]}]=${BASH_REMATCH[2]}
+      done
+      shift ;;
     --list) printf '%s\n' "${all[@]}"; exit 0 ;;
     -h|--help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) die "unknown option '$1' (tools/fuzz.sh --help)" ;;
@@ -61,6 +75,8 @@ runOne() {
   local args=(-max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -malloc_limit_mb=2048
               -print_final_stats=1 -artifact_prefix="$findings/$name-")
   [[ -f "$dict" ]] && args+=(-dict="$dict")
+  [[ -n "$seed" ]] && args+=(-seed="$seed")
+  [[ -n "${runsOf[$name]:-}" ]] && args+=(-runs="${runsOf[$name]}")
   # ASan's options for fuzzing: libFuzzer's leak check per input stays on.
   ASAN_OPTIONS="${ASAN_OPTIONS:-strict_string_checks=1:detect_stack_use_after_return=1}" \
   UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}" \

@@ -121,15 +121,42 @@ void refuseUnterminatedPlyHeader(const std::string& path, const Assimp::Importer
     }
     if (!plyReader) return;
 
-    // Header lines up to end_header (a line of that word, then spaces or \r).
+    // Header lines up to end_header (a line of that word, then spaces or \r). Assimp
+    // also crashes on a header line it does not know, or an element count beyond what
+    // the file can hold (found by fuzz_mesh), so every line must be a PLY keyword's and
+    // every count at most the file's size (an element takes at least a byte).
     size_t pos = 0;
+    int lineNo = 0;
+    auto refuse = [&](const std::string& why) {
+        throw MeshError("mesh file '" + path + "' cannot be read: line " + std::to_string(lineNo) +
+                        " of its PLY header " + why);
+    };
     while (pos < head.size()) {
         const size_t end = head.find('\n', pos);
         if (end == std::string::npos) break;
         std::string line = head.substr(pos, end - pos);
         if (line.find('\0') != std::string::npos) break;
+        ++lineNo;
         line.erase(line.find_last_not_of(" \t\r") + 1);
         if (line == "end_header") return;
+        std::istringstream words(line);
+        std::string word;
+        words >> word;
+        if (lineNo == 1) {
+            if (word != "ply") refuse("is '" + line.substr(0, 40) + "', not 'ply'");
+        } else if (word == "element") {
+            std::string name, count;
+            words >> name >> count;
+            const bool digits = !count.empty() && count.size() <= 19 &&
+                                std::all_of(count.begin(), count.end(), [](unsigned char c) { return std::isdigit(c); });
+            if (!digits || std::stoull(count) > uintmax_t(ec ? MAX_PLY_HEADER : size))
+                refuse("gives element '" + name.substr(0, 40) + "' the count '" + count.substr(0, 40) +
+                       "', more than the file can hold");
+        } else if (word != "format" && word != "comment" && word != "obj_info" && word != "property" &&
+                   !word.empty()) {
+            refuse("starts with '" + word.substr(0, 40) + "', not a PLY header keyword (format, comment, "
+                   "obj_info, element, property, end_header)");
+        }
         pos = end + 1;
     }
     throw MeshError("mesh file '" + path + "' cannot be read: a PLY file needs a header that ends with the line " +

@@ -24,6 +24,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 using namespace vdbpack;
@@ -649,6 +650,20 @@ TEST(MeshLoad, PlyHeaderWithoutEndHeaderIsAMeshErrorNotAHang)
            "element face 4\r\nproperty list uchar int vertex_indices\r\nend_header\r\n0 0 0\r\n10 0 0\r\n0 10 0\r\n"
            "0 0 10\r\n3 0 2 1\r\n3 0 1 3\r\n3 0 3 2\r\n3 1 2 3\r\n";
     EXPECT_NEAR(meshProperties(loadMesh(dir.file("tet.ply"))).volume, 1000.0 / 6.0, 1e-9);
+    // A header line of no PLY keyword, and an element count beyond the file's size,
+    // crashed assimp (found by fuzz_mesh in CI): refused first, naming the line.
+    const std::string tail = "property list uchar int vertex_indices\nend_header\n0 0 0\n";
+    for (const auto& [name, text, part] : std::vector<std::tuple<std::string, std::string, std::string>>{
+             {"word.ply", "ply\nformat ascii 1.0\nelement vertex 1\nend_headgr\n" + tail,
+              "line 4 of its PLY header starts with 'end_headgr', not a PLY header keyword"},
+             {"count.ply", "ply\nformat ascii 1.0\nelement face 1444444444444444444442\n" + tail,
+              "line 3 of its PLY header gives element 'face' the count '1444444444444444444442'"},
+             {"start.ply", "\x02ply\nformat ascii 1.0\n" + tail, "line 1 of its PLY header is"}}) {
+        std::ofstream(dir.file(name), std::ios::binary) << text;
+        const std::string msg = meshErrorOf([&] { loadMesh(dir.file(name)); });
+        EXPECT_NE(msg.find(name), std::string::npos) << msg;
+        EXPECT_NE(msg.find(part), std::string::npos) << msg;
+    }
 }
 
 TEST(MeshLoad, FaceIndexBeyondTheVerticesIsAMeshErrorNotACrash)
