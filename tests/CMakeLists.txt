@@ -18,7 +18,14 @@ if(VDBPACK_TSAN)
   target_include_directories(vdbpack_tsan_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(vdbpack_tsan_tests PRIVATE VDBPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_libraries(vdbpack_tsan_tests PRIVATE vdbpack::vdbpack GTest::gtest vdbpack_warnings)
-  gtest_discover_tests(vdbpack_tsan_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # VDBPACK_TSAN_TBB_LIB: the folder of a libtbb.so.12 built with ThreadSanitizer
+  # (tools/tsan-tbb.sh), loaded in place of Debian's by the tests, and by OpenVDB in them.
+  set(tsanEnvironment "")
+  if(VDBPACK_TSAN_TBB_LIB)
+    set(tsanEnvironment "LD_LIBRARY_PATH=${VDBPACK_TSAN_TBB_LIB}")
+  endif()
+  gtest_discover_tests(vdbpack_tsan_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT "${tsanEnvironment}")
   return()
 endif()
 

@@ -21,9 +21,11 @@
 # -Og Debug build. Clang 14 has no such report at -O1, and it has libFuzzer.
 # ThreadSanitizer (-DVDBPACK_TSAN=ON): the library and vdbpack_tsan_tests (the engine's
 # parallel step and occupancy, parallel mesh queries, voxelisation and grid build;
-# tests/CMakeLists.txt), no program. OpenVDB, TBB and assimp are Debian's uninstrumented
-# libraries; tools/tsan.supp holds the suppressions of reports proven to be theirs, each
-# with its reason.
+# tests/CMakeLists.txt), no program. The tests load a libtbb.so.12 built with
+# ThreadSanitizer from Debian's source of the installed version (tools/tsan-tbb.sh, in
+# build-tsan/tbb/), so that ThreadSanitizer sees TBB's task hand-overs and joins; OpenVDB
+# and assimp stay Debian's. tools/tsan.supp would hold suppressions of reports proven to
+# be false, each with its reason; it holds none.
 # Environment: VDBPACK_JOBS (default 2) build and test jobs; VDBPACK_SANITIZE_DIR (default
 # build-sanitize) and VDBPACK_TSAN_DIR (default build-tsan) the build folders.
 set -euo pipefail
@@ -79,11 +81,23 @@ fi
 
 ((configureOnly)) && exit 0
 
+if ((thread)); then
+  # TBB's task hand-overs and joins happen inside libtbb.so.12: the tests load one built
+  # with ThreadSanitizer (tools/tsan-tbb.sh says why), so that ThreadSanitizer sees them.
+  tbbLib="$("$root/tools/tsan-tbb.sh" "$dir/tbb")" || die "building oneTBB with ThreadSanitizer failed (see above)"
+  if [[ "$(sed -n 's/^VDBPACK_TSAN_TBB_LIB:PATH=//p' "$dir/CMakeCache.txt")" != "$tbbLib" ]]; then
+    cmake -B "$dir" -DVDBPACK_TSAN_TBB_LIB="$tbbLib" >/dev/null || die "cmake could not set VDBPACK_TSAN_TBB_LIB"
+  fi
+fi
+
 say "building in $dir with $jobs jobs"
 cmake --build "$dir" -j"$jobs" --target "${targets[@]}" >&2 || die "build failed (see above)"
 
 if ((thread)); then
-  say "running the parallel tests under ThreadSanitizer (TSAN_OPTIONS=$TSAN_OPTIONS)"
+  loaded="$(LD_LIBRARY_PATH="$tbbLib" ldd "$dir/tests/vdbpack_tsan_tests" | sed -n 's/^[[:space:]]*libtbb\.so\.12 => \([^ ]*\).*/\1/p')"
+  [[ "$loaded" == "$tbbLib/libtbb.so.12" ]] \
+    || die "vdbpack_tsan_tests would load libtbb.so.12 from '$loaded', not the instrumented $tbbLib/libtbb.so.12"
+  say "running the parallel tests under ThreadSanitizer, with $loaded (TSAN_OPTIONS=$TSAN_OPTIONS)"
   ctest --test-dir "$dir" -j"$jobs" --output-on-failure "${ctestArgs[@]}"
 else
   # tests/sanitize-skip.txt: one ctest name a line, then "#" and the reason.

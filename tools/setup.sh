@@ -16,7 +16,8 @@ set -euo pipefail
 # three.js r111, which the report's 3-D view inlines (npm's current release is not
 # reachable offline; r111 is what Debian 12 ships). clang-14 and libclang-rt-14-dev (only
 # recommended by clang, so named): the sanitizer builds and the libFuzzer harnesses of
-# tools/sanitize.sh and tools/fuzz.sh.
+# tools/sanitize.sh and tools/fuzz.sh. dpkg-dev and xz-utils: tools/tsan-tbb.sh unpacks
+# Debian's oneTBB source package to build it with ThreadSanitizer.
 PACKAGES=(
   cmake ninja-build g++ ccache pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libeigen3-dev libassimp-dev
@@ -24,7 +25,7 @@ PACKAGES=(
   librandom123-dev libbenchmark-dev
   libopenvdb-tools python3-openvdb python3-numpy
   chromium libjs-three
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev dpkg-dev xz-utils
 )
 
 say() { echo "setup: $*" >&2; }

@@ -3,6 +3,7 @@
 /// level set of shape/MeshLevelSet.h that mesh vessels use.
 #include <vdbpack/shape/MeshShape.h>
 
+#include "grid/OpenVdbTool.h"
 #include "shape/MeshCrossings.h"
 #include <vdbpack/shape/MeshLevelSet.h>
 #include "shape/PosedMesh.h"
@@ -145,8 +146,10 @@ MeshLevelSet::MeshLevelSet(const TriangleMesh& mesh, double voxelSize, double ex
     const std::vector<openvdb::Vec4I> quads;
     const openvdb::math::Transform::Ptr xform =
         openvdb::math::Transform::createLinearTransform(voxelSize);
-    mGrid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-        *xform, points, triangles, quads, float(exteriorBand), float(interiorBand));
+    mGrid = detail::openVdbTool([&] {
+        return openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
+            *xform, points, triangles, quads, float(exteriorBand), float(interiorBand));
+    });
 
     using LeafT = openvdb::FloatTree::LeafNodeType;
     std::vector<LeafT*> leaves;
@@ -264,7 +267,8 @@ openvdb::FloatGrid::Ptr levelSetOf(const TriangleMesh& mesh, double spacing)
     triangles.reserve(mesh.triangles.size());
     for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
     const math::Transform::Ptr xform = math::Transform::createLinearTransform(spacing);
-    return tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, std::vector<Vec4I>(), 3.0f);
+    return detail::openVdbTool(
+        [&] { return tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, std::vector<Vec4I>(), 3.0f); });
 }
 
 /// The level-set spacing of unionMesh(): 1/400 of the mesh's bounding-box diagonal, and at
@@ -287,7 +291,7 @@ TriangleMesh unionMesh(const TriangleMesh& mesh, double spacing, const std::stri
     std::vector<Vec3s> op;
     std::vector<Vec3I> ot;
     std::vector<Vec4I> oq;
-    tools::volumeToMesh(*grid, op, ot, oq, 0.0, 0.0);
+    detail::openVdbTool([&] { tools::volumeToMesh(*grid, op, ot, oq, 0.0, 0.0); });
     return polygonMesh(op, ot, oq, name + " (the union of its crossing surfaces)");
 }
 
@@ -318,12 +322,12 @@ Resampled resample(const TriangleMesh& mesh, const MeshProperties& props, double
         std::vector<Vec3s> op;
         std::vector<Vec3I> ot;
         std::vector<Vec4I> oq;
-        tools::volumeToMesh(*grid, op, ot, oq, 0.0, MeshShape::RESAMPLE_ADAPTIVITY);
+        detail::openVdbTool([&] { tools::volumeToMesh(*grid, op, ot, oq, 0.0, MeshShape::RESAMPLE_ADAPTIVITY); });
         const MeshProperties first = meshProperties(polygonMesh(op, ot, oq));
         const double shift = (props.volume - first.volume) / first.area;
         op.clear(), ot.clear(), oq.clear();
-        if (std::abs(shift) < 2.0 * fine) tools::volumeToMesh(*grid, op, ot, oq, shift, MeshShape::RESAMPLE_ADAPTIVITY);
-        else tools::volumeToMesh(*grid, op, ot, oq, 0.0, MeshShape::RESAMPLE_ADAPTIVITY);
+        const double iso = std::abs(shift) < 2.0 * fine ? shift : 0.0;
+        detail::openVdbTool([&] { tools::volumeToMesh(*grid, op, ot, oq, iso, MeshShape::RESAMPLE_ADAPTIVITY); });
         r.mesh = polygonMesh(op, ot, oq);
     } catch (const std::exception& e) {  // MeshError, or openvdb's
         r.mesh = {};

@@ -659,8 +659,9 @@ TEST(MeshLoad, PlyHeaderWithoutEndHeaderIsAMeshErrorNotAHang)
              {"count.ply", "ply\nformat ascii 1.0\nelement face 1444444444444444444442\n" + tail,
               "line 3 of its PLY header gives element 'face' the count '1444444444444444444442'"},
              {"start.ply", "\x02ply\nformat ascii 1.0\n" + tail, "line 1 of its PLY header is"}}) {
-        std::ofstream(dir.file(name), std::ios::binary) << text;
-        const std::string msg = meshErrorOf([&] { loadMesh(dir.file(name)); });
+        const std::string path = dir.file(name); // (clang 14 cannot capture a structured binding)
+        std::ofstream(path, std::ios::binary) << text;
+        const std::string msg = meshErrorOf([&] { loadMesh(path); });
         EXPECT_NE(msg.find(name), std::string::npos) << msg;
         EXPECT_NE(msg.find(part), std::string::npos) << msg;
     }
