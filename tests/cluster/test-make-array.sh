@@ -11,8 +11,9 @@
 # count in run.json and effective-bed.toml), in its own folder; that the aggregate
 # merged each set's runs; that a direct `vdbpack pack` with the same seed and one thread
 # gives a byte-identical pellets.csv; that a re-submitted array leaves finished runs
-# alone; that failed runs are named and re-run by index; that a folder holding another
-# run is refused; and that bad inputs fail with messages naming them. 16-20 s on 2
+# alone; that failed runs are named and re-run by index; that a run killed after a
+# checkpoint is resumed by its task to the same bed, and a checkpoint of another run
+# refused; that a folder holding another run is refused; and that bad inputs fail with messages naming them. 16-20 s on 2
 # cores. Exit status 0 when every check passes; the work folder is removed unless
 # --keep is given or a check fails.
 set -uo pipefail
@@ -359,6 +360,57 @@ VDBPACK_REPACK=1 bash "$out/array.sbatch" 0 >"$work/repack.log" 2>&1 || fail "VD
     fail "VDBPACK_REPACK=1 did not repack run 0 as expected"
 expect_failure 2 "no run index" "array script without an index" -- env -u SLURM_ARRAY_TASK_ID bash "$out/array.sbatch"
 expect_failure 2 "run 6 is not in $out/runs.tsv (it has runs 0-5)" "array index beyond the table" -- bash "$out/array.sbatch" 6
+
+# -- A run killed before it finished goes on from its checkpoint --------------------------
+
+# killed_after_checkpoint LOG BED -o OUT ARGS...: vdbpack pack with a checkpoint every 5 steps,
+# killed (SIGKILL: no last checkpoint, no outputs) as soon as its first checkpoint exists.
+killed_after_checkpoint() {
+    local log=$1 out=$4 pid i
+    shift
+    "$vdbpack" pack "$@" -q --checkpoint-steps 5 >"$log" 2>&1 &
+    pid=$!
+    for ((i = 0; i < 2000; ++i)); do
+        [ -f "$out/checkpoint.vdbpack" ] && break
+        kill -0 "$pid" 2>/dev/null || break
+        sleep 0.01
+    done
+    { kill -KILL "$pid" && wait "$pid"; } 2>/dev/null
+}
+
+# Run 2 as its task packs it, killed after a checkpoint; then its task, which resumes it
+# (on 1 thread where the killed run had 2).
+rm -rf "${dir_of[2]}"
+read -r -a ov2 <<<"${ov_of[2]}"
+killed_after_checkpoint "$work/killed.log" "$bed" -o "${dir_of[2]}" --seed "${seed_of[2]}" --threads 2 --no-report "${ov2[@]}"
+if [ ! -f "${dir_of[2]}/checkpoint.vdbpack" ] || [ -f "${dir_of[2]}/pellets.csv" ]; then
+    fail "no killed run to resume: run 2 ended before a checkpoint was written ($(cat "$work/killed.log"))"
+else
+    bash "$out/array.sbatch" 2 >"$work/resume.log" 2>&1 || fail "array.sbatch 2 after the kill failed: $(cat "$work/resume.log")"
+    grep -q "holds the checkpoint of a run that did not finish; going on from it" "$work/resume.log" &&
+        grep -q "vdbpack: resuming ${dir_of[2]} from step" "$work/resume.log" &&
+        [ "$(sha256sum <"${dir_of[2]}/pellets.csv" | cut -d' ' -f1)" = "${sha_of[2]}" ] &&
+        [ ! -e "${dir_of[2]}/checkpoint.vdbpack" ] && [ "$(json_value "${dir_of[2]}/run.json" resumes)" = 1 ] &&
+        pass "bash array.sbatch 2 after a SIGKILL: resumed from the checkpoint ($(grep -o 'from step [0-9]*' "$work/resume.log")), the same pellets.csv as the uninterrupted run" ||
+        fail "run 2 after the kill: not resumed to the same bed: $(cat "$work/resume.log")"
+fi
+# A folder that holds only the checkpoint of another run (an override more): the task
+# refuses it, naming the override, and leaves the checkpoint.
+rm -rf "${dir_of[2]}"
+killed_after_checkpoint "$work/other.log" "$bed" -o "${dir_of[2]}" --seed "${seed_of[2]}" --threads 1 --no-report "${ov2[@]}" \
+    packing.tap_amplitude=0.5
+if [ -f "${dir_of[2]}/checkpoint.vdbpack" ]; then
+    before=$(sha256sum <"${dir_of[2]}/checkpoint.vdbpack")
+    expect_failure 1 "packing.tap_amplitude" "the checkpoint of another run (an override more) is refused, naming the override" -- \
+        bash "$out/array.sbatch" 2
+    [ "$(sha256sum <"${dir_of[2]}/checkpoint.vdbpack")" = "$before" ] && [ ! -e "${dir_of[2]}/pellets.csv" ] &&
+        pass "the refused resume left the other run's checkpoint as it was, and wrote no bed" ||
+        fail "the refused resume changed the folder"
+else
+    fail "no checkpoint of the other run to refuse: it ended first ($(cat "$work/other.log"))"
+fi
+rm -rf "${dir_of[2]}"
+bash "$out/array.sbatch" 2 >/dev/null 2>&1 || fail "array.sbatch 2 after removing the folder failed"
 
 # -- Another table into the same root ---------------------------------------------------
 

@@ -474,7 +474,8 @@ aggregate_script="$out/aggregate.sbatch"
 #   sbatch --array=3,7 array.sbatch     runs 3 and 7 again
 #   bash array.sbatch 3                 run 3 here, without Slurm
 # A run that already finished in its folder is left as it is (VDBPACK_REPACK=1 repacks
-# it); a folder that holds another run is refused.
+# it); one that was stopped goes on from its checkpoint; a folder that holds another run
+# is refused.
 set -euo pipefail
 EOF
     printf 'TABLE=%q\n' "$table"
@@ -553,12 +554,21 @@ if [ -f "$dir/run.json" ]; then
         echo "$me: $what already finished in $dir (\"stopped\": \"$stopped\", exit $code); not repacked (VDBPACK_REPACK=1 repacks it)"
         exit "$code"
     fi
-    echo "$me: $what: $dir holds an unfinished or earlier try (\"stopped\": \"${stopped:-?}\"); packing it again" >&2
+    [ -f "$dir/checkpoint.vdbpack" ] && [ "$REPACK" != 1 ] ||
+        echo "$me: $what: $dir holds an unfinished or earlier try (\"stopped\": \"${stopped:-?}\"); packing it again" >&2
 fi
 
-# Pack, then analyse when the analysis is a step of its own.
+# Pack, then analyse when the analysis is a step of its own. A run stopped before it
+# finished (a time limit, a pre-emption, a node that failed, a requeue) left a checkpoint:
+# it goes on from there, to the very bed it would have packed (vdbpack checks that the
+# bed file and the overrides are the run's; VDBPACK_REPACK=1 starts it afresh).
 mkdir -p "$dir"
-pack=("$VDBPACK" pack "$BED" -o "$dir" --threads "$threads" "${seed_opt[@]}" "${PACK_OPTIONS[@]}" "${ov[@]}")
+if [ -f "$dir/checkpoint.vdbpack" ] && [ "$REPACK" != 1 ]; then
+    echo "$me: $what: $dir holds the checkpoint of a run that did not finish; going on from it" >&2
+    pack=("$VDBPACK" pack "$BED" --resume "$dir" --threads "$threads" "${seed_opt[@]}" "${PACK_OPTIONS[@]}" "${ov[@]}")
+else
+    pack=("$VDBPACK" pack "$BED" -o "$dir" --threads "$threads" "${seed_opt[@]}" "${PACK_OPTIONS[@]}" "${ov[@]}")
+fi
 echo "$me: $what on $(hostname): ${pack[*]}"
 rc=0
 "${pack[@]}" || rc=$?
