@@ -27,6 +27,7 @@ add_library(vdbpack STATIC
   io/StartPoses.cpp
   io/PackOutput.cpp
   io/Checkpoint.cpp
+  io/MemoryLimit.cpp
   io/Replicates.cpp
   io/CompareInputs.cpp
   io/SurfaceExport.cpp io/SurfaceLevelSets.cpp io/SurfaceContacts.cpp io/SurfaceTreatment.cpp io/SurfaceMesh.cpp

@@ -3,6 +3,7 @@
 /// than one key (the single-key checks happen while reading, in BedFile.cpp).
 #include "io/BedBuild.h"
 #include "io/BedOptions.h"
+#include "io/MemoryLimit.h"
 
 #include <vdbpack/Error.h>
 #include <vdbpack/packing/Packer.h>
@@ -10,7 +11,6 @@
 #include <vdbpack/shape/MeshShape.h>
 #include <vdbpack/shape/TriangleMesh.h>
 
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -24,7 +24,7 @@ namespace vdbpack::detail {
 namespace {
 
 constexpr int MIN_VOXELS_ACROSS = 8;       // a pellet's smallest width, in voxels
-constexpr double MEMORY_SHARE = 0.75;      // of physical memory a run may plan to use
+constexpr double MEMORY_SHARE = 0.75;      // of the memory a run may use (memoryLimit()) it may plan to take
 constexpr double FRACTION_TOLERANCE = 1e-6;
 
 std::string mm(double v) { return shortNumber(v) + " mm"; }
@@ -344,21 +344,17 @@ void checkAgainstContainer(BedDraft& d, const std::vector<ShapePtr>& shapes, Dia
     }
 }
 
-double physicalMemoryBytes()
-{
-    const long pages = sysconf(_SC_PHYS_PAGES), pageSize = sysconf(_SC_PAGE_SIZE);
-    return pages > 0 && pageSize > 0 ? double(pages) * double(pageSize) : 0;
-}
-
-// @return false (and report at voxel_size) when @a need bytes exceed 75% of memory.
+// @return false (and report at voxel_size) when @a need bytes exceed 75% of the memory
+// the run may use (the physical memory, or its control group's limit).
 bool checkMemory(const BedDraft& d, double need, Diagnostics& diag)
 {
-    const double have = physicalMemoryBytes(), h = d.bed.voxelSize;
+    const MemoryLimit limit = memoryLimit();
+    const double have = limit.bytes, h = d.bed.voxelSize;
     if (!(have > 0) || need <= MEMORY_SHARE * have) return true;
     const double coarser = h * std::cbrt(need / (MEMORY_SHARE * have));
     diag.add(d.optionLine("grid.voxel_size"), keyMessage("[grid]", "voxel_size", shortNumber(h),
         "too fine: the grid would need about " + gigabytes(need) + " of memory, more than 75% of the " +
-        gigabytes(have) + " of physical memory (" + gigabytes(MEMORY_SHARE * have) +
+        gigabytes(have) + " of " + limit.what + " (" + gigabytes(MEMORY_SHARE * have) +
         "); use voxel_size >= about " + mm(std::ceil(coarser * 1000) / 1000), optionHelp("grid", "voxel_size")));
     return false;
 }

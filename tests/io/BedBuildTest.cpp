@@ -4,9 +4,14 @@
 /// fractions), the shapes and containers the tables build, mesh files.
 #include "io/BedFileTestUtil.h"
 #include "io/BedOptions.h"
+#include "io/MemoryLimit.h"
 
 #include <vdbpack/packing/Packer.h>
 #include <vdbpack/shape/MeshShape.h>
+
+#include <unistd.h>
+#include <filesystem>
+#include <fstream>
 
 using namespace vdbpack;
 using namespace vdbpack::test;
@@ -102,7 +107,72 @@ TEST_F(BedBuildTest, TooFineVoxelSizeIsRefusedForMemory)
     text.replace(text.find("voxel_size = 0.5"), 16, "voxel_size = 0.002");
     const std::string msg = loadError("fine.toml", text);
     expectContains(msg, {"fine.toml:2: [grid] voxel_size = 0.002: too fine: the grid would need about",
-                         "GB of memory, more than 75% of the", "GB of physical memory"});
+                         "GB of memory, more than 75% of the", "GB of " + vdbpack::memoryLimit().what});
+}
+
+// The control-group limits, on a made-up file system of each layout.
+class MemoryLimitTest : public ::testing::Test
+{
+protected:
+    void SetUp() override { mRoot = testing::TempDir() + "memlimit-" + std::to_string(::getpid()); }
+    void TearDown() override { std::filesystem::remove_all(mRoot); }
+    void write(const std::string& file, const std::string& text)
+    {
+        std::filesystem::create_directories(std::filesystem::path(mRoot + file).parent_path());
+        std::ofstream(mRoot + file) << text;
+    }
+    std::string mRoot;
+};
+
+TEST_F(MemoryLimitTest, CgroupV2LimitOfTheGroupOrAGroupAboveIt)
+{
+    const std::string mounts = "30 22 0:26 / /sys/fs/cgroup rw,nosuid - cgroup2 cgroup2 rw,nsdelegate\n";
+    const std::string self = "0::/system.slice/slurmstepd.scope/job_7/step_0\n";
+    write("/sys/fs/cgroup/system.slice/slurmstepd.scope/job_7/step_0/memory.max", "max\n");
+    write("/sys/fs/cgroup/system.slice/slurmstepd.scope/job_7/memory.max", "4294967296\n");
+    write("/sys/fs/cgroup/system.slice/memory.max", "8589934592\n");
+    vdbpack::MemoryLimit l = vdbpack::cgroupMemoryLimit(mounts, self, mRoot);
+    EXPECT_EQ(l.bytes, 4294967296.0);
+    EXPECT_EQ(l.what, "memory limit of its control group (/sys/fs/cgroup/system.slice/slurmstepd.scope/job_7/memory.max)");
+    // The step's own limit, when tighter, is the one.
+    write("/sys/fs/cgroup/system.slice/slurmstepd.scope/job_7/step_0/memory.max", "1073741824\n");
+    EXPECT_EQ(vdbpack::cgroupMemoryLimit(mounts, self, mRoot).bytes, 1073741824.0);
+    // No limit anywhere ("max"): none.
+    for (const char* f : {"/job_7/step_0/memory.max", "/job_7/memory.max"})
+        write(std::string("/sys/fs/cgroup/system.slice/slurmstepd.scope") + f, "max\n");
+    write("/sys/fs/cgroup/system.slice/memory.max", "max\n");
+    EXPECT_EQ(vdbpack::cgroupMemoryLimit(mounts, self, mRoot).bytes, 0.0);
+}
+
+TEST_F(MemoryLimitTest, CgroupV1MemoryHierarchyAndAContainersOwnRoot)
+{
+    // A hybrid layout (v1 controllers, v2 unified without a limit), as on this machine.
+    const std::string mounts =
+        "31 22 0:28 / /sys/fs/cgroup rw,relatime - tmpfs tmpfs rw,mode=755\n"
+        "32 31 0:29 / /sys/fs/cgroup/cpu rw,relatime - cgroup cgroup rw,cpu\n"
+        "35 31 0:32 / /sys/fs/cgroup/memory rw,relatime shared:9 - cgroup cgroup rw,memory\n"
+        "40 31 0:37 / /sys/fs/cgroup/unified rw,relatime - cgroup2 cgroup2 rw\n";
+    const std::string self = "8:pids:/\n4:memory:/batch/job_12\n1:cpu:/\n0::/\n";
+    write("/sys/fs/cgroup/memory/batch/job_12/memory.limit_in_bytes", "2147483648\n");
+    write("/sys/fs/cgroup/memory/batch/memory.limit_in_bytes", "9223372036854771712\n"); // v1's "unlimited"
+    write("/sys/fs/cgroup/memory/memory.limit_in_bytes", "9223372036854771712\n");
+    EXPECT_EQ(vdbpack::cgroupMemoryLimit(mounts, self, mRoot).bytes, 2147483648.0);
+    // A container: its own group is the mount's root, so the path is the mount point.
+    const std::string inContainer = "700 690 0:30 /docker/abc /sys/fs/cgroup ro,nosuid - cgroup2 cgroup2 rw\n";
+    write("/sys/fs/cgroup/memory.max", "536870912\n");
+    const vdbpack::MemoryLimit c = vdbpack::cgroupMemoryLimit(inContainer, "0::/docker/abc\n", mRoot);
+    EXPECT_EQ(c.bytes, 536870912.0);
+    EXPECT_EQ(c.what, "memory limit of its control group (/sys/fs/cgroup/memory.max)");
+    // Nothing readable, or no cgroup file system: no limit, and no error.
+    EXPECT_EQ(vdbpack::cgroupMemoryLimit("", "", mRoot).bytes, 0.0);
+    EXPECT_EQ(vdbpack::cgroupMemoryLimit(mounts, "garbage\n4:memory:relative\n", mRoot).bytes, 0.0);
+}
+
+TEST(MemoryLimit, ThisProcessHasALimitAndSaysWhichItIs)
+{
+    const vdbpack::MemoryLimit l = vdbpack::memoryLimit();
+    EXPECT_GT(l.bytes, 1e8);
+    EXPECT_TRUE(l.what == "physical memory" || l.what.rfind("memory limit of its control group (", 0) == 0) << l.what;
 }
 
 TEST_F(BedBuildTest, MemoryEstimateGrowsWithTheBedNotWithAnEmptyColumnAbove)
