@@ -54,7 +54,7 @@ if(VDBPACK_SANITIZE)
 endif()
 if(VDBPACK_TSAN)
   target_compile_options(vdbpack_sanitize INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
-  # src/grid/OpenVdbTool.h: OpenVDB's compiled mesh tools run on one thread there.
+  # src/OpenVdbTool.h: OpenVDB's compiled mesh tools run on one thread there.
   target_compile_definitions(vdbpack_sanitize INTERFACE VDBPACK_TSAN)
   target_link_options(vdbpack_sanitize INTERFACE -fsanitize=thread)
 endif()

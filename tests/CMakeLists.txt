@@ -2,13 +2,15 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # ThreadSanitizer (VDBPACK_TSAN, tools/sanitize.sh --thread): only the tests of the code
-# that runs in parallel (the engine's parallel step and occupancy, the parallel mesh
-# inside tests, voxelisation and grid build), in a binary of their own, so that the
-# instrumented build compiles no more than it runs.
+# that runs in parallel (the engine's parallel step, its resumes on 1 to 8 threads, its
+# turns and occupancy, the parallel mesh inside tests, voxelisation and grid build), in a
+# binary of their own, so that the instrumented build compiles no more than it runs.
 if(VDBPACK_TSAN)
   add_executable(vdbpack_tsan_tests
     TestMain.cpp
     packing/PackerTest.cpp
+    packing/PackerCheckpointTest.cpp
+    packing/TurnTest.cpp
     packing/OccupancyTest.cpp
     shape/MeshShapeTest.cpp
     shape/MeshVoxelizeTest.cpp

@@ -20,12 +20,13 @@
 # loop reproduces it at -O1 and -O2, not at -O0 or -Og), so a GCC build had to be a slow
 # -Og Debug build. Clang 14 has no such report at -O1, and it has libFuzzer.
 # ThreadSanitizer (-DVDBPACK_TSAN=ON): the library and vdbpack_tsan_tests (the engine's
-# parallel step and occupancy, parallel mesh queries, voxelisation and grid build;
-# tests/CMakeLists.txt), no program. The tests load a libtbb.so.12 built with
-# ThreadSanitizer from Debian's source of the installed version (tools/tsan-tbb.sh, in
-# build-tsan/tbb/), so that ThreadSanitizer sees TBB's task hand-overs and joins; OpenVDB
-# and assimp stay Debian's. tools/tsan.supp would hold suppressions of reports proven to
-# be false, each with its reason; it holds none.
+# parallel step, resumes on 1 to 8 threads, turns and occupancy, parallel mesh queries,
+# voxelisation and grid build; tests/CMakeLists.txt), no program. The tests load a
+# libtbb.so.12 built with ThreadSanitizer from Debian's source of the installed version
+# (tools/tsan-tbb.sh, in build-tsan/tbb/), so that ThreadSanitizer sees TBB's task
+# hand-overs and joins; OpenVDB and assimp stay Debian's (src/OpenVdbTool.h). tools/
+# tsan.supp would hold suppressions of reports proven to be false, each with its reason;
+# it holds none.
 # Environment: VDBPACK_JOBS (default 2) build and test jobs; VDBPACK_SANITIZE_DIR (default
 # build-sanitize) and VDBPACK_TSAN_DIR (default build-tsan) the build folders.
 set -euo pipefail

@@ -3,7 +3,7 @@
 /// level set of shape/MeshLevelSet.h that mesh vessels use.
 #include <vdbpack/shape/MeshShape.h>
 
-#include "grid/OpenVdbTool.h"
+#include "OpenVdbTool.h"
 #include "shape/MeshCrossings.h"
 #include <vdbpack/shape/MeshLevelSet.h>
 #include "shape/PosedMesh.h"

@@ -1,4 +1,4 @@
-/// @file src/grid/OpenVdbTool.h
+/// @file src/OpenVdbTool.h
 /// @brief A call into the parallel tools compiled into Debian's libopenvdb.so
 /// (tools::meshToVolume and its meshToLevelSet, meshToSignedDistanceField;
 /// tools::volumeToMesh), run on the calling thread alone in a ThreadSanitizer build.
