@@ -11,7 +11,6 @@
 #include <vdbpack/shape/MeshShape.h>
 #include <vdbpack/shape/TriangleMesh.h>
 
-
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -24,7 +23,7 @@ namespace vdbpack::detail {
 namespace {
 
 constexpr int MIN_VOXELS_ACROSS = 8;       // a pellet's smallest width, in voxels
-constexpr double MEMORY_SHARE = 0.75;      // of the memory a run may use (memoryLimit()) it may plan to take
+constexpr double MEMORY_SHARE = 0.75;      // of memoryLimit() a run may plan to use
 constexpr double FRACTION_TOLERANCE = 1e-6;
 
 std::string mm(double v) { return shortNumber(v) + " mm"; }
