@@ -695,6 +695,62 @@ TEST_F(CliTest, ResumeRefusesACheckpointOfAnotherRunSayingWhatDiffers)
     EXPECT_NE(none.err.find("no checkpoint to resume in"), std::string::npos) << none;
 }
 
+TEST_F(CliTest, KilledReplicatesResumeToTheFoldersAndAverageOfTheRunThatWasNotKilled)
+{
+    // Three replicates, killed (SIGKILL) after a checkpoint of the second: the first has
+    // finished, the second has a checkpoint, the third has not started. --resume finishes
+    // them: the first kept, the second resumed, the third packed; the same beds and average.
+    const std::vector<std::string> reps = {"--seed", "5", "--replicates", "3", "--no-report"};
+    ASSERT_EQ(packDemo(mDir / "twin", reps, /*analysis=*/true).code, 0);
+    const fs::path out = mDir / "killed";
+    std::vector<std::string> args = {"pack", "-q", bedPath("demo.toml"), "-o", out.string(), "feed.count=8",
+                                     "--threads", "2", "--checkpoint-steps", "50"};
+    args.insert(args.end(), reps.begin(), reps.end());
+    const fs::path o = mDir / "stdout.txt", e = mDir / "stderr.txt";
+    const pid_t pid = spawn(args, o, e);
+    ASSERT_GT(waitForCheckpoint(out / "seed-6", 0, pid), 0) << "no checkpoint of the second replicate: " << waitFor(pid, o, e);
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    ASSERT_TRUE(fs::exists(out / "seed-5" / "summary.json"));
+    ASSERT_FALSE(fs::exists(out / "seed-6" / "pellets.csv"));
+    ASSERT_FALSE(fs::exists(out / "seed-7"));
+    struct stat kept {};
+    ASSERT_EQ(::stat((out / "seed-5" / "pellets.csv").c_str(), &kept), 0);
+
+    std::vector<std::string> resume = {"pack", "-q", bedPath("demo.toml"), "--resume", out.string(), "feed.count=8",
+                                       "--threads", "1"};
+    resume.insert(resume.end(), reps.begin(), reps.end());
+    // Without the bed file, or with another override: refused, nothing touched.
+    const Exit noBed = run({"pack", "--resume", out.string(), "--replicates", "3"});
+    EXPECT_EQ(noBed.code, 1) << noBed;
+    EXPECT_NE(noBed.err.find("needs the bed file of the run: vdbpack pack BED.toml --replicates 3 --resume"), std::string::npos)
+        << noBed;
+    std::vector<std::string> other = resume;
+    other[5] = "feed.count=9";
+    const Exit refused = run(other);
+    EXPECT_EQ(refused.code, 1) << refused;
+    EXPECT_NE(refused.err.find((out / "seed-5").string() + ": it holds another run"), std::string::npos) << refused;
+    EXPECT_FALSE(fs::exists(out / "seed-7"));
+
+    const Exit done = run(resume);
+    ASSERT_EQ(done.code, 0) << done;
+    EXPECT_NE(done.err.find("seed 5: finished in " + (out / "seed-5").string() + ", kept"), std::string::npos) << done;
+    EXPECT_NE(done.err.find("seed 6: resuming " + (out / "seed-6").string() + " from step"), std::string::npos) << done;
+    EXPECT_NE(done.err.find("seed 7 -> " + (out / "seed-7").string() + " (no checkpoint and no finished run there"),
+              std::string::npos) << done;
+    struct stat after {};
+    ASSERT_EQ(::stat((out / "seed-5" / "pellets.csv").c_str(), &after), 0);
+    EXPECT_EQ(after.st_ino, kept.st_ino) << "the finished replicate was packed again";
+    for (const char* seed : {"seed-5", "seed-6", "seed-7"}) {
+        EXPECT_EQ(readText(out / seed / "pellets.csv"), readText(mDir / "twin" / seed / "pellets.csv")) << seed;
+        EXPECT_FALSE(fs::exists(out / seed / "checkpoint.vdbpack")) << seed;
+    }
+    EXPECT_EQ(readJson(out / "seed-6" / "run.json").value("resumes", 0), 1);
+    const json mean = readJson(out / "summary.json"), twinMean = readJson(mDir / "twin" / "summary.json");
+    EXPECT_EQ(mean.value("bulk_voidage", -1.0), twinMean.value("bulk_voidage", -2.0));
+    EXPECT_EQ(readText(out / "radial.csv"), readText(mDir / "twin" / "radial.csv"));
+}
+
 TEST_F(CliTest, RerunReplacesTheOutputFilesAtomically)
 {
     const fs::path out = mDir / "out";

@@ -3,6 +3,7 @@
 #include "Commands.h"
 
 #include <vdbpack/Error.h>
+#include <vdbpack/Files.h>
 #include <vdbpack/analysis/AnalysisOutput.h>
 #include <vdbpack/io/Analyze.h>
 #include <vdbpack/io/BedFile.h>
@@ -13,6 +14,7 @@
 #include <vdbpack/packing/MotionModel.h>
 #include <vdbpack/packing/Packer.h>
 
+#include <nlohmann/json.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -22,6 +24,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <sstream>
 #include <unistd.h>
 
 namespace vdbpack::cli {
@@ -283,6 +286,112 @@ int packOne(const Bed& bed, const std::vector<std::string>& overrides, const std
     return EXIT_OK;
 }
 
+/// The average of the replicates in @a dirs, into @a outDir (pack --replicates).
+void averageReplicates(const std::vector<std::string>& dirs, const std::string& outDir, const PackCliOptions& o)
+{
+    if (!o.analyze) return;
+    WriteOptions w;
+    w.commandLine = commandLine();
+    w.report = o.report;
+    const AggregateResult agg = aggregateRuns(dirs, outDir, w);
+    for (const RunFigure& f : agg.figures)
+        if (f.key == "/bulk_voidage")
+            std::printf("bulk voidage over %d replicates: %.4f +- %.4f (stdev across replicates)\n", f.count, f.mean, f.stdev);
+    std::printf("wrote %s/{radial.csv,axial.csv,summary.json%s} (mean of the replicates)\n", outDir.c_str(),
+                o.report ? ",report.html" : "");
+}
+
+/// A replicate's folder without a checkpoint: the run it holds. Its effective-bed.toml
+/// (the bed file, overrides and seed) must be the replicate's, else the folder holds
+/// another run and is refused, naming it. A run of that bed that finished ("stopped" other
+/// than "interrupted" in run.json) with every file it writes (the analysis's too when it is
+/// asked for) is kept.
+/// @return the kept run's exit code, or -1 when there is nothing to keep (the replicate is
+///         then packed from the start)
+int finishedRunCode(const Replicate& rep, const PackCliOptions& o)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const std::string effective = rep.dir + "/effective-bed.toml";
+    if (!fs::is_regular_file(effective, ec)) return -1;
+    // Its keys, not its comment lines (they name the version and the bed file's path as given).
+    auto keys = [](const std::string& text) {
+        std::string out, line;
+        std::istringstream is(text);
+        while (std::getline(is, line))
+            if (line.empty() || line[0] != '#') out += line + "\n";
+        return out;
+    };
+    if (keys(readFile(effective)) != keys(effectiveBedToml(rep.bed)))
+        throw Error("cannot resume " + rep.dir + ": it holds another run (its effective-bed.toml is not this command's bed "
+                    "file with these overrides and seed " + std::to_string(rep.bed.packing.seed) +
+                    "); give the first command's bed file, overrides and --replicates, or pack into another folder");
+    std::vector<std::string> files = {"bed.vdb", "pellets.csv", "run.json"};
+    if (o.analyze) files.insert(files.end(), {"summary.json", "radial.csv", "axial.csv"});
+    if (o.analyze && o.report) files.push_back("report.html");
+    for (const std::string& f : files)
+        if (!fs::is_regular_file(rep.dir + "/" + f, ec)) return -1;
+    try {
+        const std::string stopped = nlohmann::json::parse(readFile(rep.dir + "/run.json")).at("stopped").get<std::string>();
+        if (stopped == "complete") return EXIT_OK;
+        if (stopped == "feed_blocked") return EXIT_FEED_BLOCKED;
+        if (stopped == "max_steps") return EXIT_NOT_SETTLED;
+    } catch (const std::exception&) { // a damaged run.json: the replicate is packed again
+    }
+    return -1;
+}
+
+/// `pack BED --replicates N --resume OUT`: the replicates of `pack BED --replicates N -o OUT`
+/// after a stop. Each replicate's folder goes on from its checkpoint (checked as for one
+/// run), one that holds its finished run is kept (finishedRunCode()), one without either
+/// (never started, or stopped before its first checkpoint) is packed; then their average,
+/// as --replicates writes it: the very folders and average the uninterrupted command writes.
+int resumeReplicates(PackCliOptions& o, const std::vector<std::string>& overrides)
+{
+    namespace fs = std::filesystem;
+    if (o.bedFile.empty())
+        throw Error("--resume " + o.resume + " with --replicates " + std::to_string(o.replicates) +
+                    " needs the bed file of the run: vdbpack pack BED.toml --replicates " + std::to_string(o.replicates) +
+                    " --resume " + o.resume);
+    if (!o.from.empty()) throw Error("--resume with --replicates takes no --from (pack --replicates starts from no poses)");
+    std::error_code ec;
+    if (!fs::is_directory(o.resume, ec))
+        throw Error("cannot resume " + o.resume + ": no such folder (pack --replicates " + std::to_string(o.replicates) +
+                    " writes one folder per seed there)");
+    Bed bed = loadBedFile(o.bedFile);
+    applyOverrides(bed, overrides);
+    const int threads = o.threads > 0 ? o.threads : tbb::info::default_concurrency();
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
+    const std::vector<Replicate> reps = replicates(bed, overrides, o.resume, o.replicates);
+    std::vector<std::string> dirs;
+    int worst = EXIT_OK;
+    for (size_t n = 0; n < reps.size(); ++n) {
+        const Replicate& rep = reps[n];
+        const unsigned long long seed = rep.bed.packing.seed;
+        int code = -1;
+        if (fs::exists(checkpointPath(rep.dir), ec)) {
+            const Checkpoint cp = readCheckpoint(rep.dir);
+            checkCheckpointMatches(cp, checkpointRun(rep.bed, rep.overrides, "", commandLine(), o.analyze, o.report),
+                                   checkpointPath(rep.dir));
+            std::fprintf(stderr, "vdbpack: replicate %zu of %zu, seed %llu: resuming %s from step %lld\n", n + 1, reps.size(),
+                         seed, rep.dir.c_str(), (long long)cp.step);
+            code = packOne(rep.bed, rep.overrides, rep.dir, threads, o, &cp);
+        } else if ((code = finishedRunCode(rep, o)) >= 0) {
+            std::fprintf(stderr, "vdbpack: replicate %zu of %zu, seed %llu: finished in %s, kept\n", n + 1, reps.size(), seed,
+                         rep.dir.c_str());
+        } else {
+            std::fprintf(stderr, "vdbpack: replicate %zu of %zu, seed %llu -> %s (no checkpoint and no finished run there: "
+                         "packed from the start)\n", n + 1, reps.size(), seed, rep.dir.c_str());
+            code = packOne(rep.bed, rep.overrides, rep.dir, threads, o);
+        }
+        if (code == EXIT_INTERRUPTED) return code;
+        worst = std::max(worst, code);
+        dirs.push_back(rep.dir);
+    }
+    averageReplicates(dirs, o.resume, o);
+    return worst;
+}
+
 /// `pack --resume OUT`: the run of OUT's checkpoint, checked against what the command
 /// line gives (a bed file, overrides, --from: each must be the checkpoint's), and resumed.
 int resumeRun(PackCliOptions& o, const std::vector<std::string>& given)
@@ -290,9 +399,7 @@ int resumeRun(PackCliOptions& o, const std::vector<std::string>& given)
     namespace fs = std::filesystem;
     if (!o.outDir.empty() && fs::path(o.outDir).lexically_normal() != fs::path(o.resume).lexically_normal())
         throw Error("--resume " + o.resume + " goes on in its own folder; leave out -o " + o.outDir);
-    if (o.replicates > 1)
-        throw Error("--resume resumes one run: resume each replicate's folder on its own (vdbpack pack --resume " + o.resume +
-                    "/seed-S), then average them with vdbpack aggregate");
+    if (o.replicates > 1) return resumeReplicates(o, given);
     const Checkpoint cp = readCheckpoint(o.resume);
     const std::string path = checkpointPath(o.resume);
     // The bed file: the one named now, else the checkpoint's (as named, or absolute).
@@ -360,17 +467,7 @@ int run(PackCliOptions& o)
         worst = std::max(worst, code);
         dirs.push_back(rep.dir);
     }
-    if (o.analyze) {
-        WriteOptions w;
-        w.commandLine = commandLine();
-        w.report = o.report;
-        const AggregateResult agg = aggregateRuns(dirs, o.outDir, w);
-        for (const RunFigure& f : agg.figures)
-            if (f.key == "/bulk_voidage")
-                std::printf("bulk voidage over %d replicates: %.4f +- %.4f (stdev across replicates)\n", f.count, f.mean, f.stdev);
-        std::printf("wrote %s/{radial.csv,axial.csv,summary.json%s} (mean of the replicates)\n", o.outDir.c_str(),
-                    o.report ? ",report.html" : "");
-    }
+    averageReplicates(dirs, o.outDir, o);
     return worst;
 }
 
@@ -411,7 +508,8 @@ Runner addPackCommand(CLI::App& app)
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--resume", o->resume,
                     "go on with the run whose checkpoint is in this output folder; it ends with the bed the run would "
-                    "have packed uninterrupted (a bed file, overrides or --from given too must be the checkpoint's)");
+                    "have packed uninterrupted (a bed file, overrides or --from given too must be the checkpoint's); "
+                    "with the bed file and --replicates N: finish the replicates in their folders and average them");
     sub->add_flag("!--no-analysis", o->analyze, "skip the voidage analysis at the end");
     sub->add_flag("!--no-report", o->report, "analyse, but write no report.html or pictures");
     sub->add_option("overrides", o->overrides, "bed-file overrides section.key=value, e.g. packing.rebound_probability=0.3");
